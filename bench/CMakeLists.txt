@@ -1,0 +1,7 @@
+file(GLOB HGI_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cc)
+foreach(src ${HGI_BENCH_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE hgi benchmark::benchmark_main)
+  hgi_set_warnings(${name})
+endforeach()
