@@ -10,7 +10,8 @@ foreach(module ${HGI_MODULES})
                              ${CMAKE_CURRENT_SOURCE_DIR}/test_data.cc)
     target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     target_link_libraries(${target} PRIVATE hgi GTest::gtest)
-    target_compile_definitions(${target} PRIVATE HGI_SLAM_EXE="$<TARGET_FILE:hgi_slam>")
+    target_compile_definitions(${target} PRIVATE HGI_SLAM_EXE="$<TARGET_FILE:hgi_slam>"
+                                                 HGI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     add_dependencies(${target} hgi_slam)
     hgi_set_warnings(${target})
     gtest_discover_tests(${target} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60

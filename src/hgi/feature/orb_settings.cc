@@ -1,0 +1,22 @@
+#include "hgi/feature/orb_settings.h"
+
+#include "hgi/util/error.h"
+
+namespace hgi::feature {
+
+OrbSettings OrbSettings::FromSettings(const io::Settings& s) {
+  OrbSettings o;
+  o.num_features = s.getInt("ORBextractor.nFeatures", o.num_features);
+  o.scale_factor = s.getDouble("ORBextractor.scaleFactor", o.scale_factor);
+  o.num_levels = s.getInt("ORBextractor.nLevels", o.num_levels);
+  o.initial_fast_threshold = s.getInt("ORBextractor.iniThFAST", o.initial_fast_threshold);
+  o.min_fast_threshold = s.getInt("ORBextractor.minThFAST", o.min_fast_threshold);
+  if (o.num_features <= 0) throw InputError(s.path(), "ORBextractor.nFeatures must be positive");
+  if (o.scale_factor <= 1.0) throw InputError(s.path(), "ORBextractor.scaleFactor must be above 1");
+  if (o.num_levels <= 0) throw InputError(s.path(), "ORBextractor.nLevels must be positive");
+  if (o.min_fast_threshold <= 0 || o.initial_fast_threshold < o.min_fast_threshold)
+    throw InputError(s.path(), "ORBextractor FAST thresholds must satisfy 0 < minThFAST <= iniThFAST");
+  return o;
+}
+
+}  // namespace hgi::feature

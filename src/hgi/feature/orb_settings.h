@@ -1,0 +1,18 @@
+#pragma once
+// ORB extractor settings under ORB-SLAM2's keys; defaults are ORB-SLAM2's.
+
+#include "hgi/io/settings.h"
+
+namespace hgi::feature {
+
+struct OrbSettings {
+  int num_features = 2000;     ///< ORBextractor.nFeatures (ORB-SLAM2 KITTI: 2000)
+  double scale_factor = 1.2;   ///< ORBextractor.scaleFactor
+  int num_levels = 8;          ///< ORBextractor.nLevels
+  int initial_fast_threshold = 20;  ///< ORBextractor.iniThFAST
+  int min_fast_threshold = 7;       ///< ORBextractor.minThFAST
+
+  static OrbSettings FromSettings(const io::Settings& s);
+};
+
+}  // namespace hgi::feature
