@@ -8,6 +8,13 @@
 
 namespace hgi::geometry {
 
+namespace {
+// Fixed-point iterations of the radial-tangential inverse and their convergence bound
+// (normalised coordinates): enough for EuRoC-strength barrel distortion at the corners.
+constexpr int kUndistortIterations = 40;
+constexpr double kUndistortEpsilon = 1e-10;
+}  // namespace
+
 std::string ToString(DistortionModel model) {
   switch (model) {
     case DistortionModel::kNone: return "none";
@@ -69,8 +76,10 @@ std::vector<cv::Point2f> PinholeCamera::undistortPoints(const std::vector<cv::Po
   const cv::Mat K = cvK();
   if (distortion == DistortionModel::kEquidistant)
     cv::fisheye::undistortPoints(pixels, out, K, cvDistortion(), cv::noArray(), K);
-  else
-    cv::undistortPoints(pixels, out, K, cvDistortion(), cv::noArray(), K);
+  else  // OpenCV's default 5 iterations leave tenths of a pixel near strongly distorted corners.
+    cv::undistortPoints(pixels, out, K, cvDistortion(), cv::noArray(), K,
+                        cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, kUndistortIterations,
+                                         kUndistortEpsilon));
   return out;
 }
 

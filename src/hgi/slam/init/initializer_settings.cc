@@ -1,0 +1,19 @@
+#include "hgi/slam/init/initializer_settings.h"
+
+namespace hgi::slam {
+
+InitializerSettings InitializerSettings::FromSettings(const io::Settings& s) {
+  InitializerSettings o;
+  o.min_matches = s.getInt("Initializer.minMatches", o.min_matches);
+  o.match_window = static_cast<float>(s.getDouble("Initializer.matchWindow", o.match_window));
+  o.exhaustive_matching = s.getBool("Initializer.exhaustiveMatching", o.exhaustive_matching);
+  o.ransac_iterations = s.getInt("Initializer.ransacIterations", o.ransac_iterations);
+  o.homography_score_ratio =
+      static_cast<float>(s.getDouble("Initializer.homographyScoreRatio", o.homography_score_ratio));
+  o.min_parallax_deg =
+      static_cast<float>(s.getDouble("Initializer.minParallax", o.min_parallax_deg));
+  o.min_triangulated = s.getInt("Initializer.minTriangulated", o.min_triangulated);
+  return o;
+}
+
+}  // namespace hgi::slam

@@ -1,0 +1,20 @@
+#include "hgi/slam/slam_settings.h"
+
+namespace hgi::slam {
+
+SlamSettings SlamSettings::FromSettings(const io::Settings& s) {
+  SlamSettings o;
+  o.orb = feature::OrbSettings::FromSettings(s);
+  o.initializer = InitializerSettings::FromSettings(s);
+  o.tracking = TrackingSettings::FromSettings(s);
+  o.relocalization = RelocalizationSettings::FromSettings(s);
+  o.mapping = MappingSettings::FromSettings(s);
+  o.matcher = MatcherSettings::FromSettings(s);
+  o.pose = PoseOptimizerSettings::FromSettings(s);
+  o.bundle_adjustment = BundleAdjustmentSettings::FromSettings(s);
+  o.place = DescriptorPlaceSettings::FromSettings(s);
+  o.fps = io::FpsFromSettings(s).value_or(0.0);
+  return o;
+}
+
+}  // namespace hgi::slam

@@ -1,0 +1,33 @@
+#pragma once
+// Every setting of the SLAM backbone, one typed struct per concern with ORB-SLAM2's defaults
+// in code; read from a settings file with ORB-SLAM2's keys and our own dotted ones.
+
+#include "hgi/feature/orb_settings.h"
+#include "hgi/io/settings.h"
+#include "hgi/slam/data/keyframe.h"
+#include "hgi/slam/init/initializer_settings.h"
+#include "hgi/slam/mapping/mapping_settings.h"
+#include "hgi/slam/match/matcher_settings.h"
+#include "hgi/slam/optimize/optimizer_settings.h"
+#include "hgi/slam/place/descriptor_place_recognizer.h"
+#include "hgi/slam/track/tracking_settings.h"
+
+namespace hgi::slam {
+
+struct SlamSettings {
+  feature::OrbSettings orb;
+  InitializerSettings initializer;
+  TrackingSettings tracking;
+  RelocalizationSettings relocalization;
+  MappingSettings mapping;
+  MatcherSettings matcher;
+  PoseOptimizerSettings pose;
+  BundleAdjustmentSettings bundle_adjustment;
+  CovisibilitySettings covisibility;
+  DescriptorPlaceSettings place;
+  double fps = 0;  ///< Camera.fps; 0 = unknown
+
+  static SlamSettings FromSettings(const io::Settings& s);
+};
+
+}  // namespace hgi::slam

@@ -1,0 +1,73 @@
+#include "hgi/slam/system.h"
+
+#include <mutex>
+
+#include "hgi/slam/data/keyframe.h"
+#include "hgi/slam/data/map.h"
+#include "hgi/slam/mapping/local_mapping.h"
+#include "hgi/slam/place/descriptor_place_recognizer.h"
+
+namespace hgi::slam {
+
+System::System(const geometry::PinholeCamera& camera, const SlamSettings& settings,
+               SystemOptions options, std::unique_ptr<PlaceRecognizer> place)
+    : options_(options), place_(std::move(place)), map_(std::make_unique<Map>()) {
+  if (!place_)
+    place_ = std::make_unique<DescriptorPlaceRecognizer>(settings.place, settings.matcher);
+  PlaceRecognizer* database = place_.get();
+  map_->setKeyFrameErasedListener(
+      [database](const std::shared_ptr<KeyFrame>& kf) { database->erase(kf); });
+  mapping_ = std::make_unique<LocalMapping>(settings.mapping, settings.matcher,
+                                            settings.bundle_adjustment, *map_, *place_);
+  tracking_ = std::make_unique<Tracking>(camera, settings, *map_, *place_, *mapping_);
+  if (!options_.sequential) mapping_->startThread();
+}
+
+System::~System() {
+  shutdown();
+  map_->clear();
+  place_->clear();
+}
+
+FrameRecord System::track(const cv::Mat& gray, double timestamp) {
+  FrameRecord record = tracking_->track(gray, timestamp);
+  if (options_.sequential) mapping_->processQueued();
+  return record;
+}
+
+void System::shutdown() {
+  if (shut_down_) return;
+  shut_down_ = true;
+  mapping_->stopThread();
+  mapping_->processQueued();
+}
+
+std::vector<TrajectoryPoint> System::frameTrajectory() const {
+  std::lock_guard lock(map_->update_mutex);
+  std::vector<TrajectoryPoint> out;
+  for (const RelativePose& r : tracking_->relativePoses()) {
+    if (!r.reference) continue;
+    // A culled reference keyframe is reached through its spanning-tree parents.
+    geometry::SE3 T_rw_chain;
+    std::shared_ptr<KeyFrame> kf = r.reference;
+    while (kf->isBad() && kf->parent()) {
+      T_rw_chain = T_rw_chain * kf->poseRelativeToParent();
+      kf = kf->parent();
+    }
+    const geometry::SE3 T_cw = r.T_cr * T_rw_chain * kf->pose();
+    out.push_back({r.frame_id, r.timestamp, T_cw.inverse(), r.lost});
+  }
+  return out;
+}
+
+std::vector<TrajectoryPoint> System::keyFrameTrajectory() const {
+  std::lock_guard lock(map_->update_mutex);
+  std::vector<TrajectoryPoint> out;
+  for (const auto& kf : map_->keyFrames()) {
+    if (kf->isBad()) continue;
+    out.push_back({kf->frame_id, kf->timestamp, kf->inversePose(), false});
+  }
+  return out;
+}
+
+}  // namespace hgi::slam

@@ -1,0 +1,68 @@
+#pragma once
+// The SLAM system's facade: tracking in the caller's thread, local mapping in its own thread
+// (or everything in lockstep when `sequential`), the map and the place database. Later stages
+// (loop closing, HGI loop candidates) attach here.
+
+#include <memory>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "hgi/geometry/camera.h"
+#include "hgi/slam/slam_settings.h"
+#include "hgi/slam/track/tracking.h"
+
+namespace hgi::slam {
+
+class LocalMapping;
+class Map;
+class PlaceRecognizer;
+
+struct SystemOptions {
+  /// Every stage runs in the caller's thread, one after the other: reproducible runs.
+  bool sequential = false;
+};
+
+struct TrajectoryPoint {
+  std::uint64_t frame_id = 0;
+  double timestamp = 0;
+  geometry::SE3 T_wc;
+  bool lost = false;  ///< tracking was lost: the pose repeats the last relative pose
+};
+
+class System {
+ public:
+  /// `place` defaults to the exhaustive descriptor stand-in.
+  System(const geometry::PinholeCamera& camera, const SlamSettings& settings,
+         SystemOptions options = {}, std::unique_ptr<PlaceRecognizer> place = nullptr);
+  ~System();
+  System(const System&) = delete;
+  System& operator=(const System&) = delete;
+
+  /// Tracks one gray image (distorted, as recorded).
+  FrameRecord track(const cv::Mat& gray, double timestamp);
+  /// Lets local mapping finish its queue and stops the threads. Idempotent.
+  void shutdown();
+
+  /// Every frame since initialisation, posed through its reference keyframe's final pose.
+  std::vector<TrajectoryPoint> frameTrajectory() const;
+  std::vector<TrajectoryPoint> keyFrameTrajectory() const;
+
+  Map& map() { return *map_; }
+  const Map& map() const { return *map_; }
+  Tracking& tracking() { return *tracking_; }
+  const Tracking& tracking() const { return *tracking_; }
+  const LocalMapping& localMapping() const { return *mapping_; }
+  const PlaceRecognizer& place() const { return *place_; }
+  bool sequential() const { return options_.sequential; }
+
+ private:
+  SystemOptions options_;
+  std::unique_ptr<PlaceRecognizer> place_;
+  std::unique_ptr<Map> map_;
+  std::unique_ptr<LocalMapping> mapping_;
+  std::unique_ptr<Tracking> tracking_;
+  bool shut_down_ = false;
+};
+
+}  // namespace hgi::slam

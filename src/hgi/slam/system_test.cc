@@ -1,0 +1,111 @@
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "hgi/slam/data/map.h"
+#include "hgi/slam/mapping/local_mapping.h"
+#include "hgi/slam/system.h"
+#include "hgi/slam/testing/box_world.h"
+#include "hgi/slam/testing/umeyama.h"
+
+namespace hgi::slam {
+namespace {
+
+struct RunResult {
+  std::vector<FrameRecord> records;
+  std::vector<TrajectoryPoint> trajectory;
+  double ate = -1, length = 0;
+  int tracked = 0, lost = 0, relocalizations = 0;
+  std::size_t keyframes = 0;
+};
+
+// Frame i of the run shows ground-truth pose truth[i] (a black image when the pose is null).
+RunResult RunSystem(const std::vector<std::optional<geometry::SE3>>& truth, bool sequential) {
+  static const testing::BoxWorld world;
+  const auto cam = testing::TestCamera();
+  RunResult out;
+  System system(cam, SlamSettings{}, SystemOptions{sequential});
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    const cv::Mat image = truth[i] ? world.render(cam, *truth[i])
+                                   : cv::Mat(cam.height, cam.width, CV_8U, cv::Scalar(0));
+    out.records.push_back(system.track(image, 0.1 * static_cast<double>(i)));
+  }
+  system.shutdown();
+  out.trajectory = system.frameTrajectory();
+  out.keyframes = system.map().numKeyFrames();
+  out.relocalizations = system.tracking().relocalizations();
+  for (const auto& r : out.records) {
+    out.tracked += r.state == TrackingState::kOk;
+    out.lost += r.state == TrackingState::kLost;
+  }
+  std::vector<Eigen::Vector3d> estimated, reference;
+  for (const auto& p : out.trajectory) {
+    if (p.lost || !truth[p.frame_id]) continue;
+    estimated.push_back(p.T_wc.translation());
+    reference.push_back(truth[p.frame_id]->translation());
+  }
+  if (estimated.size() > 2) {
+    out.ate =
+        testing::AlignedRmse(testing::UmeyamaAlignment(estimated, reference), estimated, reference);
+    for (std::size_t i = 1; i < reference.size(); ++i)
+      out.length += (reference[i] - reference[i - 1]).norm();
+  }
+  std::printf(
+      "%zu frames: %d tracked, %d lost, %d relocalisations, %zu keyframes, ATE %.4f m over %.1f m "
+      "(%.2f%%)\n",
+      truth.size(), out.tracked, out.lost, out.relocalizations, out.keyframes, out.ate, out.length,
+      100 * out.ate / std::max(out.length, 1e-9));
+  return out;
+}
+
+std::vector<std::optional<geometry::SE3>> Forward(int frames) {
+  std::vector<std::optional<geometry::SE3>> truth;
+  for (const auto& T : testing::ForwardTrajectory(frames)) truth.emplace_back(T);
+  return truth;
+}
+
+TEST(System, TracksARenderedSequenceEndToEnd) {
+  const RunResult r = RunSystem(Forward(120), true);
+  // Initialised early, then never lost.
+  ASSERT_GT(r.tracked, 100);
+  EXPECT_EQ(r.lost, 0);
+  EXPECT_GE(r.keyframes, 5u);
+  EXPECT_GT(r.ate, 0);
+  EXPECT_LT(r.ate, 0.01 * r.length);  // under 1% of the distance travelled
+}
+
+TEST(System, SequentialRunsAreReproducible) {
+  const RunResult a = RunSystem(Forward(40), true);
+  const RunResult b = RunSystem(Forward(40), true);
+  ASSERT_EQ(a.trajectory.size(), b.trajectory.size());
+  for (std::size_t i = 0; i < a.trajectory.size(); ++i)
+    EXPECT_EQ(a.trajectory[i].T_wc.matrix(), b.trajectory[i].T_wc.matrix()) << "frame " << i;
+}
+
+TEST(System, RelocalisesAfterADroppedStretchOfFrames) {
+  // Forward 80 frames, then the camera is covered for 5 frames and reappears where it was at
+  // frame 50, driving on: tracking is lost and must come back by relocalisation.
+  const auto path = testing::ForwardTrajectory(80);
+  std::vector<std::optional<geometry::SE3>> truth;
+  for (int i = 0; i < 80; ++i) truth.emplace_back(path[static_cast<std::size_t>(i)]);
+  for (int i = 0; i < 5; ++i) truth.emplace_back(std::nullopt);
+  for (int i = 50; i < 80; ++i) truth.emplace_back(path[static_cast<std::size_t>(i)]);
+  const RunResult r = RunSystem(truth, true);
+  EXPECT_GE(r.relocalizations, 1);
+  EXPECT_EQ(r.records.back().state, TrackingState::kOk);
+  int lost_after_gap = 0;
+  for (std::size_t i = 85; i < r.records.size(); ++i)
+    lost_after_gap += r.records[i].state != TrackingState::kOk;
+  EXPECT_LE(lost_after_gap, 2) << "relocalisation should succeed on the first frames back";
+  EXPECT_LT(r.ate, 0.01 * r.length);
+}
+
+TEST(System, ThreadedPipelineTracksTheSequence) {
+  // Local mapping in its own thread (run under ThreadSanitizer in CI, see docs/SLAM.md).
+  const RunResult r = RunSystem(Forward(60), false);
+  EXPECT_GT(r.tracked, 45);
+  EXPECT_LT(r.ate, 0.02 * r.length);
+}
+
+}  // namespace
+}  // namespace hgi::slam

@@ -1,0 +1,113 @@
+#pragma once
+// Tracking (ORB-SLAM2's Tracking for a monocular camera), in the caller's thread: extracts ORB
+// features, initialises the map, then per frame estimates the pose with the constant-velocity
+// motion model (falling back to the reference keyframe, or relocalisation when lost), refines
+// it against the local map and decides whether the frame becomes a keyframe.
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "hgi/feature/orb_extractor.h"
+#include "hgi/geometry/se3.h"
+#include "hgi/slam/data/frame.h"
+#include "hgi/slam/init/map_initializer.h"
+#include "hgi/slam/slam_settings.h"
+#include "hgi/slam/track/local_map.h"
+#include "hgi/slam/track/relocalizer.h"
+#include "hgi/util/timing_stats.h"
+
+namespace hgi::slam {
+
+class KeyFrame;
+class LocalMapping;
+class Map;
+class PlaceRecognizer;
+
+enum class TrackingState { kNotInitialized, kOk, kLost };
+std::string ToString(TrackingState state);
+
+/// What happened to one frame.
+struct FrameRecord {
+  std::uint64_t frame_id = 0;
+  double timestamp = 0;
+  TrackingState state = TrackingState::kNotInitialized;
+  std::string method;  ///< initialisation, motion model, reference keyframe, relocalisation
+  int inliers = 0;     ///< local-map inliers after pose optimisation
+  bool keyframe = false;
+  bool relocalized = false;
+  bool map_reset = false;
+  double orb_ms = 0;                  ///< thread CPU time of ORB extraction
+  double track_ms = 0;                ///< thread CPU time of the whole frame, extraction included
+  std::string status;                 ///< initialiser status while not initialised
+  std::optional<geometry::SE3> T_cw;  ///< as estimated at the time
+};
+
+/// A frame's pose relative to its reference keyframe (ORB-SLAM's mlRelativeFramePoses), so the
+/// final trajectory follows later keyframe corrections.
+struct RelativePose {
+  std::uint64_t frame_id = 0;
+  double timestamp = 0;
+  std::shared_ptr<KeyFrame> reference;
+  geometry::SE3 T_cr;
+  bool lost = false;
+};
+
+class Tracking {
+ public:
+  Tracking(const geometry::PinholeCamera& camera, const SlamSettings& settings, Map& map,
+           PlaceRecognizer& place, LocalMapping& mapping);
+
+  FrameRecord track(const cv::Mat& gray, double timestamp);
+
+  TrackingState state() const { return state_; }
+  const std::vector<RelativePose>& relativePoses() const { return poses_; }
+  int relocalizations() const { return relocalizations_; }
+  int resets() const { return resets_; }
+  const TimingStats& trackTiming() const { return track_timing_; }
+  const TimingStats& orbTiming() const { return orb_timing_; }
+  const feature::OrbExtractor& extractor() const { return extractor_; }
+  const std::shared_ptr<const CameraGeometry>& camera() const { return camera_; }
+
+ private:
+  /// Returns false when the map must be reset (lost too early).
+  bool trackInitialized(Frame& frame, FrameRecord* record);
+  void initialize(Frame& frame, FrameRecord* record);
+  bool trackWithMotionModel(Frame& frame);
+  bool trackReferenceKeyFrame(Frame& frame);
+  bool trackLocalMap(Frame& frame, int* inliers);
+  bool needNewKeyFrame(const Frame& frame, int inliers) const;
+  void createKeyFrame(Frame& frame);
+  void updateLastFramePose();
+  void replaceReplacedPointsOfLastFrame();
+  void resetMap();
+
+  SlamSettings settings_;
+  feature::OrbExtractor extractor_;
+  std::shared_ptr<const CameraGeometry> camera_;
+  Map& map_;
+  PlaceRecognizer& place_;
+  LocalMapping& mapping_;
+  MapInitializer initializer_;
+  Relocalizer relocalizer_;
+  LocalMap local_map_;
+  int max_frames_;
+
+  TrackingState state_ = TrackingState::kNotInitialized;
+  std::uint64_t next_frame_id_ = 0;
+  Frame last_frame_;
+  std::optional<geometry::SE3> velocity_;  ///< T_cl of the last step
+  std::shared_ptr<KeyFrame> reference_keyframe_;
+  std::shared_ptr<KeyFrame> last_keyframe_;
+  std::uint64_t last_keyframe_frame_id_ = 0;
+  std::uint64_t last_relocalization_frame_id_ = 0;
+  std::vector<RelativePose> poses_;
+  int relocalizations_ = 0, resets_ = 0;
+  TimingStats track_timing_, orb_timing_;
+};
+
+}  // namespace hgi::slam

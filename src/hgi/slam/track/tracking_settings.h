@@ -1,0 +1,60 @@
+#pragma once
+// Tracking, keyframe decision and relocalisation; defaults are ORB-SLAM2's monocular ones
+// (Tracking.cc, values named after the variables there).
+
+#include "hgi/io/settings.h"
+
+namespace hgi::slam {
+
+struct TrackingSettings {
+  // Motion model (TrackWithMotionModel).
+  float motion_model_radius = 15.0f;  ///< th = 15 for monocular
+  int motion_model_min_matches = 20;  ///< retried with 2 th below this, then failure
+  int min_map_matches = 10;           ///< nmatchesMap >= 10 after pose optimisation
+  // Reference keyframe (TrackReferenceKeyFrame).
+  float reference_nn_ratio = 0.7f;  ///< ORBmatcher(0.7, true)
+  int reference_min_matches = 15;
+  // Local map (UpdateLocalKeyFrames, SearchLocalPoints, TrackLocalMap).
+  int max_local_keyframes = 80;
+  int local_neighbours = 10;                       ///< GetBestCovisibilityKeyFrames(10)
+  float frustum_min_view_cos = 0.5f;               ///< isInFrustum(pMP, 0.5)
+  float local_nn_ratio = 0.8f;                     ///< ORBmatcher(0.8)
+  float local_radius = 1.0f;                       ///< th = 1
+  float local_radius_after_relocalisation = 5.0f;  ///< th = 5 within two frames of a relocalisation
+  int local_min_inliers = 30;
+  int local_min_inliers_after_relocalisation = 50;
+  int frames_with_relocalisation_radius = 2;  ///< mnLastRelocFrameId + 2
+  // Keyframe decision (NeedNewKeyFrame).
+  int min_frames = 0;  ///< mMinFrames
+  int max_frames = 0;  ///< mMaxFrames; 0 = the camera rate (ORB-SLAM2: fps, 30 if unknown)
+  float keyframe_reference_ratio = 0.9f;  ///< thRefRatio for monocular
+  int keyframe_min_inliers = 15;          ///< mnMatchesInliers > 15
+  int keyframe_min_observations = 3;      ///< nMinObs (2 while the map has at most 2 keyframes)
+  /// Lost with no more keyframes than this: the map is reset (ORB-SLAM2: 5).
+  int reset_max_keyframes = 5;
+
+  static TrackingSettings FromSettings(const io::Settings& s);
+};
+
+struct RelocalizationSettings {
+  float nn_ratio = 0.75f;        ///< ORBmatcher(0.75, true) for SearchByBoW
+  int min_matches = 15;          ///< candidates with fewer matches are discarded
+  int pnp_iterations = 300;      ///< PnPsolver max iterations
+  double pnp_confidence = 0.99;  ///< PnPsolver probability
+  int pnp_min_inliers = 10;      ///< PnPsolver minInliers
+  /// PnP RANSAC inlier bound in pixels: sqrt(5.991) at level 1 of the pyramid (ORB-SLAM2 uses
+  /// 5.991 sigma^2 per level).
+  double pnp_reprojection_error = 2.94;
+  int min_pose_inliers = 10;  ///< nGood < 10 after PoseOptimization: next candidate
+  int target_inliers = 50;    ///< success when nGood >= 50
+  float wide_radius = 10.0f;  ///< SearchByProjection(..., 10, 100)
+  int wide_max_distance = 100;
+  float narrow_radius = 3.0f;  ///< SearchByProjection(..., 3, 64)
+  int narrow_max_distance = 64;
+  int narrow_search_min_inliers = 30;  ///< the narrow search runs when nGood > 30
+  float projection_nn_ratio = 0.9f;    ///< ORBmatcher matcher2(0.9, true)
+
+  static RelocalizationSettings FromSettings(const io::Settings& s);
+};
+
+}  // namespace hgi::slam
