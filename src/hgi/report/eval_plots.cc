@@ -1,0 +1,110 @@
+#include "hgi/report/eval_plots.h"
+
+#include <algorithm>
+
+#include "hgi/report/plot.h"
+
+namespace hgi::report {
+
+namespace {
+const char* const kAxisNames[] = {"x", "y", "z"};
+constexpr Color kReferenceGrey{110, 110, 110};
+}  // namespace
+
+std::pair<int, int> TopViewAxes(const io::Trajectory& reference) {
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
+  for (const auto& p : reference.positions()) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  int flat = 2;
+  if (!reference.empty()) (hi - lo).minCoeff(&flat);
+  if (flat == 0) return {1, 2};
+  if (flat == 1) return {0, 2};
+  return {0, 1};
+}
+
+void SaveTrajectoryTopView(const std::string& path, const io::Trajectory& reference,
+                           const io::Trajectory& estimate, const std::string& title) {
+  const auto [a, b] = TopViewAxes(reference);
+  FigureOptions options;
+  options.title = title;
+  options.x_label = std::string(kAxisNames[a]) + " [m]";
+  options.y_label = std::string(kAxisNames[b]) + " [m]";
+  options.equal_aspect = true;
+  options.width = 900;
+  options.height = 800;
+  Figure figure(options);
+  const auto coords = [](const io::Trajectory& t, int axis) {
+    std::vector<double> v;
+    for (const auto& p : t.poses) v.push_back(p.pose.translation()[axis]);
+    return v;
+  };
+  LineSeries ref;
+  ref.x = coords(reference, a);
+  ref.y = coords(reference, b);
+  ref.label = "reference";
+  ref.color = kReferenceGrey;
+  ref.thickness = 3;
+  figure.AddLine(std::move(ref));
+  figure.AddLine(coords(estimate, a), coords(estimate, b), "estimate");
+  if (!reference.empty()) {
+    ScatterSeries start;
+    start.x = {reference.poses.front().pose.translation()[a]};
+    start.y = {reference.poses.front().pose.translation()[b]};
+    start.label = "start";
+    start.color = Color{0, 0, 0};
+    start.marker = Marker::kSquare;
+    figure.AddScatter(std::move(start));
+  }
+  figure.Save(path);
+}
+
+void SaveErrorPlot(const std::string& path, const std::vector<double>& x,
+                   const std::vector<double>& errors, const std::string& title,
+                   const std::string& x_label, const std::string& y_label) {
+  FigureOptions options;
+  options.title = title;
+  options.x_label = x_label;
+  options.y_label = y_label;
+  options.height = 500;
+  Figure figure(options);
+  figure.AddLine(x, errors, "");
+  figure.Save(path);
+}
+
+void SavePrCurves(const std::string& path, const std::vector<NamedLoopEvaluation>& curves,
+                  const std::string& title) {
+  FigureOptions options;
+  options.title = title;
+  options.x_label = "recall";
+  options.y_label = "precision";
+  options.x_range = std::make_pair(-0.02, 1.02);
+  options.y_range = std::make_pair(-0.02, 1.02);
+  options.width = 800;
+  options.height = 700;
+  options.legend = LegendPosition::kBottomLeft;
+  Figure figure(options);
+  for (std::size_t k = 0; k < curves.size(); ++k) {
+    const eval::LoopEvaluation& ev = *curves[k].evaluation;
+    LineSeries line;
+    line.label = curves[k].label;
+    line.color = PaletteColor(k);
+    // Later curves thinner, so a curve hidden under an identical one still shows at its edges.
+    line.thickness = std::max(2, 2 * static_cast<int>(curves.size() - k));
+    // Start at recall 0, precision 1, the curve's value before any candidate is accepted.
+    line.x.push_back(0.0);
+    line.y.push_back(1.0);
+    for (const auto& p : ev.curve) {
+      line.x.push_back(p.recall);
+      line.y.push_back(p.precision);
+    }
+    figure.AddLine(std::move(line));
+    ScatterSeries at;
+    at.x = {ev.at_threshold.recall};
+    at.y = {ev.at_threshold.precision};
+    at.color = PaletteColor(k);
+    at.radius = 6;
+    figure.AddScatter(std::move(at));
+  }
+  figure.Save(path);
+}
+
+}  // namespace hgi::report
