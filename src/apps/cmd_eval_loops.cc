@@ -51,6 +51,12 @@ void PrintEvaluation(const std::string& name, const eval::LoopEvaluation& ev) {
   std::printf("\n");
 }
 
+std::string TravelLabel(const eval::LoopRule& rule) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "travel rule (>= %g m)", rule.min_travel);
+  return buf;
+}
+
 // The threshold of the best F1 on the curve (0 when there is no candidate).
 double BestF1Threshold(const eval::LoopEvaluation& ev) {
   double best_f1 = -1, threshold = 0;
@@ -85,10 +91,9 @@ void RunLoops(const LoopInputs& in) {
                                      {"frame_gap_only_rule", report::ToJson(ev_gap)}});
   }
   if (!in.plot_path.empty())
-    report::SavePrCurves(
-        in.plot_path,
-        {{"travel rule (" + in.rule.Describe() + ")", &ev_strict}, {"frame-gap only", &ev_gap}},
-        "Loop detection PR (" + std::to_string(ev_strict.queries) + " queries)");
+    report::SavePrCurves(in.plot_path,
+                         {{TravelLabel(in.rule), &ev_strict}, {"frame-gap only", &ev_gap}},
+                         "Loop detection PR (" + std::to_string(ev_strict.queries) + " queries)");
   std::printf("detections: %zu rows, %zu evaluated queries (%s), %zu with a candidate\n",
               detections.size(), ev_strict.queries, selection.Describe().c_str(),
               ev_strict.queries_with_candidate);

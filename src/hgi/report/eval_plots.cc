@@ -1,6 +1,7 @@
 #include "hgi/report/eval_plots.h"
 
 #include <algorithm>
+#include <limits>
 
 #include "hgi/report/plot.h"
 
@@ -12,7 +13,8 @@ constexpr Color kReferenceGrey{110, 110, 110};
 }  // namespace
 
 std::pair<int, int> TopViewAxes(const io::Trajectory& reference) {
-  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d hi = -lo;
   for (const auto& p : reference.positions()) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
   int flat = 2;
   if (!reference.empty()) (hi - lo).minCoeff(&flat);
@@ -66,7 +68,11 @@ void SaveErrorPlot(const std::string& path, const std::vector<double>& x,
   options.y_label = y_label;
   options.height = 500;
   Figure figure(options);
-  figure.AddLine(x, errors, "");
+  LineSeries line;
+  line.x = x;
+  line.y = errors;
+  line.thickness = 1;  // dense per-pair data: thin lines keep the peaks apart
+  figure.AddLine(std::move(line));
   figure.Save(path);
 }
 
