@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
     spdlog::set_level(verbose ? spdlog::level::debug : spdlog::level::info);
   });
 
+  hgi::apps::RegisterRunCommand(app);
   hgi::apps::RegisterInfoCommand(app);
   hgi::apps::RegisterEvalCommand(app);
   hgi::apps::RegisterSimCommand(app);

@@ -1,12 +1,13 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 
+#include "hgi/eval/alignment.h"
 #include "hgi/slam/data/map.h"
 #include "hgi/slam/mapping/local_mapping.h"
 #include "hgi/slam/system.h"
 #include "hgi/slam/testing/box_world.h"
-#include "hgi/slam/testing/umeyama.h"
 
 namespace hgi::slam {
 namespace {
@@ -45,8 +46,11 @@ RunResult RunSystem(const std::vector<std::optional<geometry::SE3>>& truth, bool
     reference.push_back(truth[p.frame_id]->translation());
   }
   if (estimated.size() > 2) {
-    out.ate =
-        testing::AlignedRmse(testing::UmeyamaAlignment(estimated, reference), estimated, reference);
+    const geometry::Sim3 S = eval::Umeyama(estimated, reference, true);
+    double sum = 0;
+    for (std::size_t i = 0; i < estimated.size(); ++i)
+      sum += (reference[i] - S * estimated[i]).squaredNorm();
+    out.ate = std::sqrt(sum / static_cast<double>(estimated.size()));
     for (std::size_t i = 1; i < reference.size(); ++i)
       out.length += (reference[i] - reference[i - 1]).norm();
   }

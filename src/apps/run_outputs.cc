@@ -1,0 +1,166 @@
+#include "apps/run_outputs.h"
+
+#include <sys/resource.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include <spdlog/spdlog.h>
+#include <nlohmann/json.hpp>
+
+#include "hgi/io/trajectory.h"
+#include "hgi/slam/data/map.h"
+#include "hgi/slam/mapping/local_mapping.h"
+#include "hgi/slam/place/place_recognizer.h"
+#include "hgi/util/error.h"
+
+namespace hgi::apps {
+
+namespace {
+
+io::Trajectory ToTrajectory(const std::vector<slam::TrajectoryPoint>& points, bool with_lost) {
+  io::Trajectory t;
+  for (const auto& p : points)
+    if (with_lost || !p.lost) t.poses.push_back({p.timestamp, p.T_wc});
+  return t;
+}
+
+nlohmann::json ToJson(const TimingSummary& s) {
+  return {{"count", s.count},   {"mean_ms", s.mean_ms}, {"median_ms", s.median_ms},
+          {"p90_ms", s.p90_ms}, {"max_ms", s.max_ms},   {"total_ms", s.total_ms}};
+}
+
+void WriteTrackingLog(const std::string& path, const std::vector<slam::FrameRecord>& records) {
+  std::ofstream out(path);
+  if (!out) throw InputError(path, "cannot write");
+  out << "frame,timestamp,state,method,inliers,keyframe,relocalized,map_reset,orb_ms,track_ms,"
+         "status\n";
+  for (const auto& r : records) {
+    std::string status = r.status;
+    for (char& c : status)
+      if (c == ',' || c == '"') c = ';';
+    out << r.frame_id << ',' << std::fixed << r.timestamp << ',' << slam::ToString(r.state) << ','
+        << r.method << ',' << r.inliers << ',' << r.keyframe << ',' << r.relocalized << ','
+        << r.map_reset << ',' << r.orb_ms << ',' << r.track_ms << ",\"" << status << "\"\n";
+  }
+}
+
+std::optional<AteReport> ComputeRunAte(const io::Trajectory& estimate, io::FrameSource& source) {
+  const io::Trajectory& gt = source.groundTruth();
+  if (gt.empty() || estimate.size() < 3) return std::nullopt;
+  try {
+    eval::AssociationOptions options;
+    options.reference_name = source.groundTruthPath();
+    options.estimate_name = "trajectory";
+    const eval::AssociatedTrajectories pairs = eval::AssociateByTimestamp(gt, estimate, options);
+    if (pairs.size() < 3) return std::nullopt;
+    const eval::AteResult ate = eval::ComputeAte(pairs);
+    AteReport report;
+    report.statistics = ate.statistics;
+    report.pairs = pairs.size();
+    report.length_m = pairs.reference.length();
+    return report;
+  } catch (const InputError& e) {
+    spdlog::warn("no ATE: {}", e.what());
+    return std::nullopt;
+  }
+}
+
+}  // namespace
+
+double PeakMemoryMb() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<double>(usage.ru_maxrss) / 1024.0;  // ru_maxrss is in kB on Linux
+}
+
+std::optional<AteReport> WriteRunOutputs(const std::string& dir, const slam::System& system,
+                                         const std::vector<slam::FrameRecord>& records,
+                                         io::FrameSource& source, const RunSummary& summary) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw InputError(dir, "cannot create output folder: " + ec.message());
+  const auto file = [&](const std::string& name) { return (fs::path(dir) / name).string(); };
+
+  const auto frames = system.frameTrajectory();
+  const auto keyframes = system.keyFrameTrajectory();
+  const io::Trajectory tracked = ToTrajectory(frames, false);
+  io::WriteTumTrajectory(file("trajectory.txt"), tracked);
+  io::WriteTumTrajectory(file("keyframes.txt"), ToTrajectory(keyframes, true));
+  const bool kitti = source.layout() == io::Layout::kKitti;
+  if (kitti) {
+    // Every frame from the first posed one on (lost frames repeat the last relative pose, as
+    // ORB-SLAM2 writes them), with the matching slice of the ground truth for evo's kitti mode.
+    io::Trajectory all = ToTrajectory(frames, true);
+    all.has_timestamps = false;
+    io::WriteKittiPoses(file("trajectory_kitti.txt"), all);
+    io::Trajectory kf = ToTrajectory(keyframes, true);
+    kf.has_timestamps = false;
+    io::WriteKittiPoses(file("keyframes_kitti.txt"), kf);
+    const auto& gt_frames = source.groundTruthFrames();
+    if (!frames.empty() && gt_frames.size() == source.size()) {
+      io::Trajectory gt_slice;
+      gt_slice.has_timestamps = false;
+      for (const auto& p : frames) gt_slice.poses.push_back(source.groundTruth().poses[p.frame_id]);
+      io::WriteKittiPoses(file("ground_truth_kitti.txt"), gt_slice);
+    }
+  }
+  WriteTrackingLog(file("tracking.csv"), records);
+
+  std::size_t tracked_frames = 0, lost_frames = 0, first_tracked = records.size();
+  for (const auto& r : records) {
+    if (r.state == slam::TrackingState::kOk) {
+      ++tracked_frames;
+      first_tracked = std::min<std::size_t>(first_tracked, r.frame_id);
+    }
+    if (r.state == slam::TrackingState::kLost) ++lost_frames;
+  }
+  const auto& tracking = system.tracking();
+  const auto& mapping = system.localMapping();
+  nlohmann::json timing;
+  timing["tracking_thread_cpu_per_frame"] = ToJson(tracking.trackTiming().summary());
+  timing["orb_extraction_cpu_per_frame"] = ToJson(tracking.orbTiming().summary());
+  timing["local_mapping_thread_cpu_per_keyframe"] = ToJson(mapping.timing().summary());
+  timing["local_bundle_adjustment_cpu"] = ToJson(mapping.bundleAdjustmentTiming().summary());
+  timing["wall_seconds"] = summary.wall_seconds;
+  timing["fps"] =
+      summary.wall_seconds > 0 ? static_cast<double>(summary.frames) / summary.wall_seconds : 0.0;
+  std::ofstream(file("timing.json")) << timing.dump(2) << "\n";
+
+  const auto ate = ComputeRunAte(tracked, source);
+  nlohmann::json j;
+  j["sequence"] = summary.sequence;
+  j["layout"] = summary.layout;
+  j["calibration"] = summary.calibration;
+  j["place_recognition"] = summary.place_recognition;
+  j["loop_mode"] = "none";
+  j["sequential"] = summary.sequential;
+  j["interrupted"] = summary.interrupted;
+  j["frames_in_sequence"] = summary.frames_in_sequence;
+  j["frames_processed"] = summary.frames;
+  j["frames_tracked"] = tracked_frames;
+  j["frames_lost"] = lost_frames;
+  j["first_tracked_frame"] =
+      first_tracked < records.size() ? static_cast<long>(first_tracked) : -1L;
+  j["relocalizations"] = tracking.relocalizations();
+  j["map_resets"] = tracking.resets();
+  j["keyframes"] = system.map().numKeyFrames();
+  j["keyframes_culled"] = mapping.keyframesCulled();
+  j["map_points"] = system.map().numMapPoints();
+  j["peak_memory_mb"] = summary.peak_memory_mb;
+  if (ate) {
+    j["ate"] = {{"rmse_m", ate->statistics.rmse},
+                {"mean_m", ate->statistics.mean},
+                {"median_m", ate->statistics.median},
+                {"max_m", ate->statistics.max},
+                {"pairs", ate->pairs},
+                {"length_m", ate->length_m},
+                {"rmse_percent_of_length", ate->percent()},
+                {"alignment", "sim3"}};
+  }
+  std::ofstream(file("summary.json")) << j.dump(2) << "\n";
+  return ate;
+}
+
+}  // namespace hgi::apps
