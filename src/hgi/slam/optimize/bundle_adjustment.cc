@@ -1,5 +1,6 @@
 #include "hgi/slam/optimize/bundle_adjustment.h"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <mutex>
@@ -72,7 +73,10 @@ bool Solve(Problem& p, const std::vector<bool>& active, bool robust, int iterati
     if (p.fixed[k]) problem.SetParameterBlockConstant(p.poses[k].data);
   }
   ceres::Solver::Options solver;
-  solver.linear_solver_type = ceres::SPARSE_SCHUR;
+  const auto free_keyframes = std::count(p.fixed.begin(), p.fixed.end(), false);
+  solver.linear_solver_type =
+      free_keyframes <= settings.dense_schur_max_keyframes ? ceres::DENSE_SCHUR : ceres::SPARSE_SCHUR;
+  solver.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
   solver.max_num_iterations = iterations;
   solver.num_threads = settings.threads;
   solver.logging_type = ceres::SILENT;

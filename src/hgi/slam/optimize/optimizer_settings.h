@@ -25,6 +25,9 @@ struct BundleAdjustmentSettings {
   /// Ceres runs single-threaded by default: runs are reproducible and the other threads
   /// (tracking, loop detection) keep their cores.
   int threads = 1;
+  /// Up to this many free keyframes the reduced camera system is solved densely (local BA);
+  /// larger problems use Eigen's sparse Cholesky. Neither starts OpenMP threads of its own.
+  int dense_schur_max_keyframes = 60;
 
   static BundleAdjustmentSettings FromSettings(const io::Settings& s);
 };
