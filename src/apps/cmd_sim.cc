@@ -33,6 +33,7 @@ struct SimOptions {
   int width = 0, height = 0;  // full-resolution image size override
   double fx = 0, fy = 0, cx = -1, cy = -1, k1 = 0, k2 = 0;
   std::size_t frames = 0;
+  std::vector<std::size_t> only;
   bool no_vehicles = false;
   bool check = false;
   sim::FeatureCheckSettings check_settings;
@@ -108,6 +109,8 @@ void CheckFeatures(const sim::SequenceWriteResult& r, const io::Trajectory& trut
 }
 
 void RunSim(SimOptions o) {
+  if (o.check && !o.only.empty())
+    throw InputError("", "sim: --check needs every frame; it cannot be combined with --only");
   if (o.poses.empty() == o.shape.empty())
     throw InputError("", "sim: give either --poses FILE or --shape loop|eight|reverse");
   io::Trajectory trajectory;
@@ -146,9 +149,10 @@ void RunSim(SimOptions o) {
   write.sequence = sequence;
   write.frames = o.frames;
   write.threads = o.sim.threads;
+  write.only = o.only;
   const sim::SequenceWriteResult r = sim::WriteKittiSequence(simulator, write);
-  spdlog::info("wrote {} frames to {} in {:.1f} s ({:.1f} fps); ground truth {}", r.frames,
-               r.paths.sequence_dir, r.seconds, r.frames / std::max(1e-9, r.seconds),
+  spdlog::info("wrote {} frames to {} in {:.1f} s ({:.1f} fps); ground truth {}", r.images,
+               r.paths.sequence_dir, r.seconds, r.images / std::max(1e-9, r.seconds),
                r.paths.poses);
   if (o.check) CheckFeatures(r, simulator.groundTruth(), o.check_settings);
 }
@@ -175,6 +179,9 @@ void RegisterSimCommand(CLI::App& app) {
       ->required();
   cmd->add_option("--sequence", o->sequence, "Sequence name NN (default: from --poses, else 00)");
   cmd->add_option("--frames", o->frames, "Render only the first N frames (0: all)");
+  cmd->add_option("--only", o->only,
+                  "Render only these frame indices, for previews (poses and times stay whole)")
+      ->delimiter(',');
   cmd->add_option("--seed", o->sim.seed, "Seed of the city, textures, vehicles and noise")
       ->capture_default_str();
   cmd->add_option("--scale", o->scale, "Image scale of the full-resolution camera")

@@ -53,6 +53,13 @@ SequenceWriteResult WriteKittiSequence(const Simulator& sim, const SequenceWrite
   WriteTimes(paths.times, written, frames);
   WriteKittiCalib(paths.calib, sim.camera(), sim.settings().stereo_baseline);
 
+  std::vector<std::size_t> todo = options.only;
+  if (todo.empty())
+    for (std::size_t i = 0; i < frames; ++i) todo.push_back(i);
+  for (std::size_t i : todo)
+    if (i >= frames)
+      throw InputError("", "sim: frame " + std::to_string(i) + " is beyond the sequence's " +
+                               std::to_string(frames) + " frames");
   const std::vector<int> png{cv::IMWRITE_PNG_COMPRESSION, options.png_compression};
   std::atomic<std::size_t> next{0}, done{0};
   std::exception_ptr failure;
@@ -60,7 +67,8 @@ SequenceWriteResult WriteKittiSequence(const Simulator& sim, const SequenceWrite
   const auto work = [&](ProgressBar* bar) {
     try {
       const auto context = sim.makeContext();
-      for (std::size_t i = next++; i < frames; i = next++) {
+      for (std::size_t k = next++; k < todo.size(); k = next++) {
+        const std::size_t i = todo[k];
         const cv::Mat image = sim.render(i, context.get());
         const std::string file =
             (std::filesystem::path(paths.image_dir) / KittiImageName(i)).string();
@@ -71,12 +79,12 @@ SequenceWriteResult WriteKittiSequence(const Simulator& sim, const SequenceWrite
     } catch (...) {
       const std::lock_guard<std::mutex> lock(failure_mutex);
       if (!failure) failure = std::current_exception();
-      next = frames;  // the others stop at their next frame
+      next = todo.size();  // the others stop at their next frame
     }
   };
   {
     std::unique_ptr<ProgressBar> bar;
-    if (options.progress) bar = std::make_unique<ProgressBar>("render", frames);
+    if (options.progress) bar = std::make_unique<ProgressBar>("render", todo.size());
     std::vector<std::thread> pool;
     for (int t = 1; t < std::max(1, options.threads); ++t) pool.emplace_back(work, nullptr);
     work(bar.get());
@@ -87,6 +95,7 @@ SequenceWriteResult WriteKittiSequence(const Simulator& sim, const SequenceWrite
     }
   }
   if (failure) std::rethrow_exception(failure);
+  result.images = todo.size();
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }

@@ -3,6 +3,7 @@
 
 #include <cstddef>
 #include <string>
+#include <vector>
 
 #include "hgi/sim/kitti_layout.h"
 #include "hgi/sim/simulator.h"
@@ -16,11 +17,14 @@ struct SequenceWriteOptions {
   int threads = 2;              ///< rendering threads, each with its own buffers
   int png_compression = 1;      ///< zlib level 0-9; 1 is fast and still compact
   bool progress = true;         ///< progress bar on stderr (when it is a terminal)
+  /// Render only these frame indices (previews); poses and times still cover all frames.
+  std::vector<std::size_t> only;
 };
 
 struct SequenceWriteResult {
-  std::size_t frames = 0;
-  double seconds = 0;  ///< wall time of rendering and writing
+  std::size_t frames = 0;  ///< frames in the written poses and times
+  std::size_t images = 0;  ///< images rendered and written
+  double seconds = 0;      ///< wall time of rendering and writing
   KittiPaths paths;
 };
 
