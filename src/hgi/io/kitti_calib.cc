@@ -72,8 +72,13 @@ void WriteKittiCalibration(const std::string& path, const geometry::PinholeCamer
     out << name << ": " << cam.fx << ' ' << 0.0 << ' ' << cam.cx << ' ' << tx << ' ' << 0.0 << ' ' << cam.fy << ' '
         << cam.cy << ' ' << 0.0 << ' ' << 0.0 << ' ' << 0.0 << ' ' << 1.0 << ' ' << 0.0 << '\n';
   };
+  // KITTI's calib.txt has five lines: the gray pair, the colour pair (same cameras here) and
+  // the velodyne transform (identity).
   row("P0", 0.0);
   row("P1", -cam.fx * baseline);
+  row("P2", 0.0);
+  row("P3", -cam.fx * baseline);
+  out << "Tr: 1 0 0 0 0 1 0 0 0 0 1 0\n";
   if (!out) throw InputError(path, "write failed");
 }
 

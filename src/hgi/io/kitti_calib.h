@@ -20,6 +20,7 @@ struct KittiCalibration {
 };
 
 KittiCalibration ReadKittiCalibration(const std::string& path);
+/// Writes P0..P3 (P1, P3: a stereo partner `baseline` metres to the right) and Tr.
 void WriteKittiCalibration(const std::string& path, const geometry::PinholeCamera& camera, double baseline);
 
 }  // namespace hgi::io

@@ -1,5 +1,7 @@
 #include "hgi/sim/sequence_writer.h"
 
+#include "hgi/io/kitti_calib.h"
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -51,7 +53,7 @@ SequenceWriteResult WriteKittiSequence(const Simulator& sim, const SequenceWrite
   written.poses.resize(frames);
   io::WriteKittiPoses(paths.poses, written);
   WriteTimes(paths.times, written, frames);
-  WriteKittiCalib(paths.calib, sim.camera(), sim.settings().stereo_baseline);
+  io::WriteKittiCalibration(paths.calib, sim.camera(), sim.settings().stereo_baseline);
 
   std::vector<std::size_t> todo = options.only;
   if (todo.empty())

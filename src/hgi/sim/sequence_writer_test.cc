@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 
+#include "hgi/io/frame_source.h"
+#include "hgi/io/trajectory.h"
 #include "hgi/sim/shapes.h"
 #include "hgi/sim/source.h"
 #include "hgi/util/error.h"
@@ -86,6 +88,25 @@ TEST(SequenceWriter, WritesTheKittiLayout) {
   double v[4];
   for (double& x : v) p1_values >> x;
   EXPECT_NEAR(v[3], -sim.camera().fx * 0.54, 1e-6);  // KITTI's stereo baseline
+}
+
+TEST(SequenceWriter, WrittenLayoutOpensAsKittiSequence) {
+  testing::TempDir dir;
+  const Simulator sim = MakeSim(1);
+  Write(sim, dir.path().string(), 2);
+  const fs::path seq = dir.path() / "sequences" / "07";
+  EXPECT_EQ(io::DetectLayout(seq.string()), io::Layout::kKitti);
+  auto source = io::OpenFrameSource(seq.string());
+  ASSERT_EQ(source->size(), kFrames);
+  ASSERT_TRUE(source->camera());
+  EXPECT_NEAR(source->camera()->fx, sim.camera().fx, 1e-6);
+  // Ground truth is found beside the dataset (poses/07.txt) and matches the rendered poses.
+  ASSERT_EQ(source->groundTruth().size(), kFrames);
+  const io::Frame f = source->read(kFrames - 1);
+  EXPECT_EQ(f.image.cols, sim.camera().width);
+  ASSERT_TRUE(f.ground_truth);
+  EXPECT_LT((f.ground_truth->translation() - sim.groundTruth().poses[kFrames - 1].pose.translation()).norm(), 1e-6);
+  EXPECT_NEAR(f.timestamp, sim.groundTruth().poses[kFrames - 1].timestamp, 1e-6);
 }
 
 TEST(SequenceWriter, SameArgumentsGiveByteIdenticalFiles) {
