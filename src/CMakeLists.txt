@@ -13,6 +13,7 @@ hgi_set_warnings(hgi)
 hgi_apply_sanitizers(hgi)
 
 file(GLOB HGI_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cc)
+list(FILTER HGI_APP_SOURCES EXCLUDE REGEX ".*_test\\.cc$")
 add_executable(hgi_slam ${HGI_APP_SOURCES})
 target_link_libraries(hgi_slam PRIVATE hgi CLI11::CLI11)
 target_include_directories(hgi_slam PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
