@@ -222,6 +222,14 @@ OrbFeatures OrbExtractor::extract(const cv::Mat& gray) const {
   const std::size_t before = out.keypoints.size();
   descriptor_->compute(gray, out.keypoints, out.descriptors);
   CV_Assert(out.keypoints.size() == before);
+  // Pixel centres: pixel x of a level scaled by s covers level-0 pixels around (x + 0.5) s - 0.5,
+  // not x s (which is what the descriptor computation above expects). Without this, points seen
+  // at different levels in different frames are off by up to 0.5 (s - 1) pixels.
+  for (auto& k : out.keypoints) {
+    const auto half_excess = static_cast<float>(0.5 * (scale_factors_[static_cast<std::size_t>(k.octave)] - 1.0));
+    k.pt.x += half_excess;
+    k.pt.y += half_excess;
+  }
   return out;
 }
 

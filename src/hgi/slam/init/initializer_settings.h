@@ -21,7 +21,9 @@ struct InitializerSettings {
   float exhaustive_nn_ratio = 0.8f;  ///< ratio test of the exhaustive search
   float sigma = 1.0f;                ///< keypoint noise in pixels (Initializer sigma = 1.0)
   int ransac_iterations = 200;       ///< Initializer max iterations (200)
-  std::uint32_t ransac_seed = 0;     ///< DUtils::Random::SeedRandOnce(0): reproducible
+  /// Least-squares re-fits of the best model on its inliers (0: ORB-SLAM2's plain RANSAC).
+  int refit_rounds = 3;
+  std::uint32_t ransac_seed = 0;  ///< DUtils::Random::SeedRandOnce(0): reproducible
   /// Homography chosen when SH / (SH + SF) exceeds this (ORB-SLAM2: 0.40).
   float homography_score_ratio = 0.40f;
   float min_parallax_deg = 1.0f;          ///< Initialize(..., minParallax = 1.0)

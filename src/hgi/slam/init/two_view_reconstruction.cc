@@ -335,8 +335,33 @@ TwoViewResult TwoViewReconstruction::reconstruct(const std::vector<cv::KeyPoint>
     }
     return best;
   };
-  auto fundamental_future = std::async(std::launch::async, find_fundamental);
-  const ModelScore best_h = find_homography();
+  // The best minimal-set model is re-estimated from all its inliers, repeatedly while the
+  // score grows (the final least-squares step of Hartley-Zisserman's RANSAC recipe).
+  const auto refit = [&](ModelScore model, bool homography) {
+    std::vector<bool> inliers;
+    for (int round = 0; round < settings_.refit_rounds; ++round) {
+      std::vector<Eigen::Vector2d> s1, s2;
+      for (std::size_t i = 0; i < n; ++i)
+        if (model.inliers[i]) {
+          s1.push_back(n1[i]);
+          s2.push_back(n2[i]);
+        }
+      if (s1.size() < kMinimalSet) break;
+      const Eigen::Matrix3d M =
+          homography ? Eigen::Matrix3d(T2_inv * HomographyDlt(s1, s2) * T1)
+                     : Eigen::Matrix3d(T2.transpose() * FundamentalEightPoint(s1, s2) * T1);
+      const double score =
+          homography ? ScoreHomography(M, c, settings_.sigma, settings_.homography_chi2, &inliers)
+                     : ScoreFundamental(M, c, settings_.sigma, settings_.fundamental_chi2,
+                                        settings_.fundamental_score_chi2, &inliers);
+      if (!(score > model.score)) break;
+      model = {M, score, inliers};
+    }
+    return model;
+  };
+  auto fundamental_future =
+      std::async(std::launch::async, [&] { return refit(find_fundamental(), false); });
+  const ModelScore best_h = refit(find_homography(), true);
   const ModelScore best_f = fundamental_future.get();
   const double total = best_h.score + best_f.score;
   result.score_ratio = total > 0 ? static_cast<float>(best_h.score / total) : 0.0f;

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include <spdlog/spdlog.h>
+
 #include "hgi/slam/data/keyframe.h"
 #include "hgi/slam/data/map.h"
 #include "hgi/slam/data/map_point.h"
@@ -106,16 +108,22 @@ void LocalMapping::process(const std::shared_ptr<KeyFrame>& keyframe) {
   processNewKeyFrame(keyframe);
   cullRecentPoints(keyframe);
   createNewMapPoints(keyframe);
-  if (queue_.empty()) searchInNeighbors(keyframe);
+  if (queue_.empty() && settings_.fuse_duplicates) searchInNeighbors(keyframe);
   abort_ba_ = false;
   if (queue_.empty()) {
     if (map_.numKeyFrames() > 2) {
       ThreadCpuTimer ba_timer;
       // In lockstep nothing can interrupt, so the result does not depend on timing.
-      LocalBundleAdjustment(keyframe, map_, threaded() ? &abort_ba_ : nullptr, ba_);
+      const auto stats =
+          LocalBundleAdjustment(keyframe, map_, threaded() ? &abort_ba_ : nullptr, ba_);
+      spdlog::debug(
+          "local BA at keyframe {}: {} local, {} fixed keyframes, {} points, {} observations, {} "
+          "outliers{}",
+          keyframe->id, stats.local_keyframes, stats.fixed_keyframes, stats.points,
+          stats.observations, stats.outliers_removed, stats.aborted ? ", aborted" : "");
       ba_timing_.add(ba_timer.elapsedMs());
     }
-    cullKeyFrames(keyframe);
+    if (settings_.cull_keyframes) cullKeyFrames(keyframe);
   }
   if (!keyframe->isBad()) place_.add(keyframe);
   timing_.add(timer.elapsedMs());

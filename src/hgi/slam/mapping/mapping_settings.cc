@@ -8,6 +8,9 @@ MappingSettings MappingSettings::FromSettings(const io::Settings& s) {
       "LocalMapping.triangulationNeighbours", static_cast<int>(o.triangulation_neighbours)));
   o.redundancy_ratio =
       static_cast<float>(s.getDouble("LocalMapping.redundancyRatio", o.redundancy_ratio));
+  o.max_parallax_cos = s.getDouble("LocalMapping.maxParallaxCos", o.max_parallax_cos);
+  o.fuse_duplicates = s.getBool("LocalMapping.fuseDuplicates", o.fuse_duplicates);
+  o.cull_keyframes = s.getBool("LocalMapping.cullKeyFrames", o.cull_keyframes);
   return o;
 }
 

@@ -23,7 +23,9 @@ struct MappingSettings {
   // Duplicate fusion (SearchInNeighbors).
   std::size_t fusion_neighbours = 20;        ///< nn = 20
   std::size_t fusion_second_neighbours = 5;  ///< GetBestCovisibilityKeyFrames(5)
+  bool fuse_duplicates = true;               ///< off only for experiments
   // Keyframe culling (KeyFrameCulling).
+  bool cull_keyframes = true;     ///< off only for experiments
   int redundancy_observers = 3;   ///< thObs: points seen by three other keyframes
   float redundancy_ratio = 0.9f;  ///< nRedundantObservations > 0.9 nMPs
   /// Keyframes waiting for local mapping at most (tracking skips a keyframe when full).

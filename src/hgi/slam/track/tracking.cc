@@ -134,13 +134,13 @@ bool Tracking::trackInitialized(Frame& frame, FrameRecord* record) {
             static_cast<std::uint64_t>(settings_.tracking.frames_with_relocalisation_radius);
     if (!velocity_ || just_relocalized) {
       record->method = "reference keyframe";
-      ok = trackReferenceKeyFrame(frame);
+      ok = trackReferenceKeyFrame(frame, &record->initial_matches);
     } else {
       record->method = "motion model";
-      ok = trackWithMotionModel(frame);
+      ok = trackWithMotionModel(frame, &record->initial_matches);
       if (!ok) {
         record->method = "reference keyframe";
-        ok = trackReferenceKeyFrame(frame);
+        ok = trackReferenceKeyFrame(frame, &record->initial_matches);
       }
     }
   } else {
@@ -155,11 +155,10 @@ bool Tracking::trackInitialized(Frame& frame, FrameRecord* record) {
   }
   frame.reference_keyframe = reference_keyframe_;
 
-  int inliers = 0;
-  if (ok) ok = trackLocalMap(frame, &inliers);
+  if (ok) ok = trackLocalMap(frame, record);
+  const int inliers = record->inliers;
   state_ = ok ? TrackingState::kOk : TrackingState::kLost;
   record->state = state_;
-  record->inliers = inliers;
 
   if (ok) {
     velocity_ =
@@ -207,12 +206,13 @@ void Tracking::updateLastFramePose() {
   last_frame_.T_cw = last.T_cr * last.reference->pose();
 }
 
-bool Tracking::trackReferenceKeyFrame(Frame& frame) {
+bool Tracking::trackReferenceKeyFrame(Frame& frame, int* matches_out) {
   if (!reference_keyframe_ || !last_frame_.T_cw) return false;
   place_.describe(frame);
   frame.clearMatches();
   const int matches = place_.matchKeyFrame(*reference_keyframe_, frame,
                                            settings_.tracking.reference_nn_ratio, true);
+  *matches_out = matches;
   if (matches < settings_.tracking.reference_min_matches) {
     frame.clearMatches();
     return false;
@@ -222,7 +222,7 @@ bool Tracking::trackReferenceKeyFrame(Frame& frame) {
   return DiscardOutliers(frame) >= settings_.tracking.min_map_matches;
 }
 
-bool Tracking::trackWithMotionModel(Frame& frame) {
+bool Tracking::trackWithMotionModel(Frame& frame, int* matches_out) {
   updateLastFramePose();
   if (!last_frame_.T_cw) return false;
   const OrbMatcher matcher(kMotionModelNnRatio, true, settings_.matcher);
@@ -234,12 +234,14 @@ bool Tracking::trackWithMotionModel(Frame& frame) {
     frame.clearMatches();
     matches = matcher.searchLastFrame(frame, last_frame_, 2 * radius);
   }
+  *matches_out = matches;
   if (matches < settings_.tracking.motion_model_min_matches) return false;
   OptimizePose(frame, settings_.pose);
   return DiscardOutliers(frame) >= settings_.tracking.min_map_matches;
 }
 
-bool Tracking::trackLocalMap(Frame& frame, int* inliers) {
+bool Tracking::trackLocalMap(Frame& frame, FrameRecord* record) {
+  int* inliers = &record->inliers;
   if (auto reference = local_map_.update(frame, settings_.tracking)) {
     reference_keyframe_ = reference;
     frame.reference_keyframe = reference;
@@ -249,12 +251,13 @@ bool Tracking::trackLocalMap(Frame& frame, int* inliers) {
       frame.id <
       last_relocalization_frame_id_ +
           static_cast<std::uint64_t>(settings_.tracking.frames_with_relocalisation_radius);
+  record->local_candidates = static_cast<int>(candidates.size());
   if (!candidates.empty()) {
     const OrbMatcher matcher(settings_.tracking.local_nn_ratio, false, settings_.matcher);
-    matcher.searchLocalPoints(frame, candidates,
-                              just_relocalized
-                                  ? settings_.tracking.local_radius_after_relocalisation
-                                  : settings_.tracking.local_radius);
+    record->local_matches = matcher.searchLocalPoints(
+        frame, candidates,
+        just_relocalized ? settings_.tracking.local_radius_after_relocalisation
+                         : settings_.tracking.local_radius);
   }
   OptimizePose(frame, settings_.pose);
   *inliers = 0;

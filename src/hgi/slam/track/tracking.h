@@ -36,8 +36,11 @@ struct FrameRecord {
   std::uint64_t frame_id = 0;
   double timestamp = 0;
   TrackingState state = TrackingState::kNotInitialized;
-  std::string method;  ///< initialisation, motion model, reference keyframe, relocalisation
-  int inliers = 0;     ///< local-map inliers after pose optimisation
+  std::string method;        ///< initialisation, motion model, reference keyframe, relocalisation
+  int inliers = 0;           ///< local-map inliers after pose optimisation
+  int initial_matches = 0;   ///< matches of the first pose estimate (motion model, ...)
+  int local_candidates = 0;  ///< local-map points predicted inside the frame
+  int local_matches = 0;     ///< of them, matched by the projection search
   bool keyframe = false;
   bool relocalized = false;
   bool map_reset = false;
@@ -77,9 +80,9 @@ class Tracking {
   /// Returns false when the map must be reset (lost too early).
   bool trackInitialized(Frame& frame, FrameRecord* record);
   void initialize(Frame& frame, FrameRecord* record);
-  bool trackWithMotionModel(Frame& frame);
-  bool trackReferenceKeyFrame(Frame& frame);
-  bool trackLocalMap(Frame& frame, int* inliers);
+  bool trackWithMotionModel(Frame& frame, int* matches);
+  bool trackReferenceKeyFrame(Frame& frame, int* matches);
+  bool trackLocalMap(Frame& frame, FrameRecord* record);
   bool needNewKeyFrame(const Frame& frame, int inliers) const;
   void createKeyFrame(Frame& frame);
   void updateLastFramePose();

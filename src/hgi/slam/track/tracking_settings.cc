@@ -11,6 +11,7 @@ TrackingSettings TrackingSettings::FromSettings(const io::Settings& s) {
       s.getDouble("Tracking.keyFrameReferenceRatio", o.keyframe_reference_ratio));
   o.motion_model_radius =
       static_cast<float>(s.getDouble("Tracking.motionModelRadius", o.motion_model_radius));
+  o.local_radius = static_cast<float>(s.getDouble("Tracking.localRadius", o.local_radius));
   return o;
 }
 
