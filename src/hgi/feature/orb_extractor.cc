@@ -15,7 +15,9 @@ namespace {
 struct QuadNode {
   cv::Point2f tl, br;
   std::vector<cv::KeyPoint> keys;
-  bool splittable() const { return keys.size() > 1 && (br.x - tl.x) > 1.0f && (br.y - tl.y) > 1.0f; }
+  bool splittable() const {
+    return keys.size() > 1 && (br.x - tl.x) > 1.0f && (br.y - tl.y) > 1.0f;
+  }
   void split(QuadNode children[4]) const {
     const float mx = 0.5f * (tl.x + br.x), my = 0.5f * (tl.y + br.y);
     children[0] = {tl, {mx, my}, {}};
@@ -31,16 +33,18 @@ struct QuadNode {
 
 }  // namespace
 
-std::vector<cv::KeyPoint> DistributeQuadtree(const std::vector<cv::KeyPoint>& corners, const cv::Rect2f& region,
-                                             int count) {
+std::vector<cv::KeyPoint> DistributeQuadtree(const std::vector<cv::KeyPoint>& corners,
+                                             const cv::Rect2f& region, int count) {
   if (corners.empty() || count <= 0) return {};
   // Start with square-ish root nodes along the wider side, as ORB-SLAM does.
-  const int roots = std::max(1, static_cast<int>(std::lround(region.width / std::max(1.0f, region.height))));
+  const int roots =
+      std::max(1, static_cast<int>(std::lround(region.width / std::max(1.0f, region.height))));
   const float root_w = region.width / static_cast<float>(roots);
   std::list<QuadNode> nodes;
   for (int i = 0; i < roots; ++i)
     nodes.push_back({{region.x + root_w * static_cast<float>(i), region.y},
-                     {region.x + root_w * static_cast<float>(i + 1), region.y + region.height}, {}});
+                     {region.x + root_w * static_cast<float>(i + 1), region.y + region.height},
+                     {}});
   for (const auto& k : corners) {
     const int i = std::clamp(static_cast<int>((k.pt.x - region.x) / root_w), 0, roots - 1);
     std::next(nodes.begin(), i)->keys.push_back(k);
@@ -55,7 +59,8 @@ std::vector<cv::KeyPoint> DistributeQuadtree(const std::vector<cv::KeyPoint>& co
     std::vector<std::list<QuadNode>::iterator> order;
     for (auto it = nodes.begin(); it != nodes.end(); ++it)
       if (it->splittable()) order.push_back(it);
-    std::stable_sort(order.begin(), order.end(), [](auto a, auto b) { return a->keys.size() > b->keys.size(); });
+    std::stable_sort(order.begin(), order.end(),
+                     [](auto a, auto b) { return a->keys.size() > b->keys.size(); });
     for (auto it : order) {
       if (nodes.size() >= target) break;
       QuadNode children[4];
@@ -69,11 +74,13 @@ std::vector<cv::KeyPoint> DistributeQuadtree(const std::vector<cv::KeyPoint>& co
   std::vector<cv::KeyPoint> kept;
   kept.reserve(nodes.size());
   for (const auto& n : nodes)
-    kept.push_back(*std::max_element(n.keys.begin(), n.keys.end(),
-                                     [](const cv::KeyPoint& a, const cv::KeyPoint& b) { return a.response < b.response; }));
+    kept.push_back(*std::max_element(
+        n.keys.begin(), n.keys.end(),
+        [](const cv::KeyPoint& a, const cv::KeyPoint& b) { return a.response < b.response; }));
   if (kept.size() > target) {
-    std::nth_element(kept.begin(), kept.begin() + static_cast<long>(target), kept.end(),
-                     [](const cv::KeyPoint& a, const cv::KeyPoint& b) { return a.response > b.response; });
+    std::nth_element(
+        kept.begin(), kept.begin() + static_cast<long>(target), kept.end(),
+        [](const cv::KeyPoint& a, const cv::KeyPoint& b) { return a.response > b.response; });
     kept.resize(target);
   }
   return kept;
@@ -101,6 +108,12 @@ float IntensityCentroidAngle(const cv::Mat& image, cv::Point2f pt, const std::ve
   return angle;
 }
 
+cv::Point2f LevelToImage(cv::Point2f p, cv::Size image, cv::Size level) {
+  const float sx = static_cast<float>(image.width) / static_cast<float>(level.width);
+  const float sy = static_cast<float>(image.height) / static_cast<float>(level.height);
+  return {(p.x + 0.5f) * sx - 0.5f, (p.y + 0.5f) * sy - 0.5f};
+}
+
 int HammingDistance(const uchar* a, const uchar* b) {
   int d = 0;
   for (int i = 0; i < 32; i += 8) {
@@ -118,7 +131,8 @@ OrbExtractor::OrbExtractor(const OrbSettings& settings) : settings_(settings) {
   level_sigma2_.resize(static_cast<std::size_t>(levels));
   for (int i = 0; i < levels; ++i) {
     scale_factors_[static_cast<std::size_t>(i)] = std::pow(settings_.scale_factor, i);
-    level_sigma2_[static_cast<std::size_t>(i)] = scale_factors_[static_cast<std::size_t>(i)] * scale_factors_[static_cast<std::size_t>(i)];
+    level_sigma2_[static_cast<std::size_t>(i)] =
+        scale_factors_[static_cast<std::size_t>(i)] * scale_factors_[static_cast<std::size_t>(i)];
   }
   // Features per level as a geometric series with ratio 1/scale, the remainder to the top.
   const double r = 1.0 / settings_.scale_factor;
@@ -137,14 +151,16 @@ OrbExtractor::OrbExtractor(const OrbSettings& settings) : settings_(settings) {
   const int vmax = static_cast<int>(std::floor(kHalfPatchSize * std::sqrt(2.0) / 2 + 1));
   const int vmin = static_cast<int>(std::ceil(kHalfPatchSize * std::sqrt(2.0) / 2));
   const double hp2 = kHalfPatchSize * kHalfPatchSize;
-  for (int v = 0; v <= vmax; ++v) umax_[static_cast<std::size_t>(v)] = static_cast<int>(std::lround(std::sqrt(hp2 - v * v)));
+  for (int v = 0; v <= vmax; ++v)
+    umax_[static_cast<std::size_t>(v)] = static_cast<int>(std::lround(std::sqrt(hp2 - v * v)));
   for (int v = kHalfPatchSize, v0 = 0; v >= vmin; --v) {
     while (umax_[static_cast<std::size_t>(v0)] == umax_[static_cast<std::size_t>(v0 + 1)]) ++v0;
     umax_[static_cast<std::size_t>(v)] = v0;
     ++v0;
   }
-  descriptor_ = cv::ORB::create(settings_.num_features, static_cast<float>(settings_.scale_factor), levels,
-                                kEdgeThreshold, 0, 2, cv::ORB::HARRIS_SCORE, kPatchSize, settings_.initial_fast_threshold);
+  descriptor_ = cv::ORB::create(settings_.num_features, static_cast<float>(settings_.scale_factor),
+                                levels, kEdgeThreshold, 0, 2, cv::ORB::HARRIS_SCORE, kPatchSize,
+                                settings_.initial_fast_threshold);
 }
 
 std::vector<cv::Mat> OrbExtractor::buildPyramid(const cv::Mat& gray) const {
@@ -185,14 +201,17 @@ std::vector<cv::KeyPoint> OrbExtractor::detectLevel(const cv::Mat& img, int leve
       for (auto& k : cell_corners) {
         k.pt.x += static_cast<float>(x0);
         k.pt.y += static_cast<float>(y0);
-        if (k.pt.x >= min_x && k.pt.x < max_x && k.pt.y >= min_y && k.pt.y < max_y) corners.push_back(k);
+        if (k.pt.x >= min_x && k.pt.x < max_x && k.pt.y >= min_y && k.pt.y < max_y)
+          corners.push_back(k);
       }
     }
   }
-  auto kept = DistributeQuadtree(corners, cv::Rect2f(static_cast<float>(min_x), static_cast<float>(min_y),
-                                                     static_cast<float>(width), static_cast<float>(height)),
+  auto kept = DistributeQuadtree(corners,
+                                 cv::Rect2f(static_cast<float>(min_x), static_cast<float>(min_y),
+                                            static_cast<float>(width), static_cast<float>(height)),
                                  features_per_level_[static_cast<std::size_t>(level)]);
-  const float scaled_patch = static_cast<float>(kPatchSize * scale_factors_[static_cast<std::size_t>(level)]);
+  const float scaled_patch =
+      static_cast<float>(kPatchSize * scale_factors_[static_cast<std::size_t>(level)]);
   for (auto& k : kept) {
     k.octave = level;
     k.size = scaled_patch;
@@ -222,13 +241,15 @@ OrbFeatures OrbExtractor::extract(const cv::Mat& gray) const {
   const std::size_t before = out.keypoints.size();
   descriptor_->compute(gray, out.keypoints, out.descriptors);
   CV_Assert(out.keypoints.size() == before);
-  // Pixel centres: pixel x of a level scaled by s covers level-0 pixels around (x + 0.5) s - 0.5,
-  // not x s (which is what the descriptor computation above expects). Without this, points seen
-  // at different levels in different frames are off by up to 0.5 (s - 1) pixels.
+  // Level-0 positions: cv::resize maps pixel x of a level of width W_l to (x + 0.5) W_0 / W_l - 0.5
+  // at level 0 (pixel centres, and the rounded level size rather than the nominal scale).
+  // Scaling by the nominal factor alone, as the descriptor computation above needs, misplaces
+  // keypoints of higher levels by up to a pixel, which biases depths of points seen at several
+  // levels (a camera moving forward sees them at rising levels).
   for (auto& k : out.keypoints) {
-    const auto half_excess = static_cast<float>(0.5 * (scale_factors_[static_cast<std::size_t>(k.octave)] - 1.0));
-    k.pt.x += half_excess;
-    k.pt.y += half_excess;
+    const auto level = static_cast<std::size_t>(k.octave);
+    const auto nominal = static_cast<float>(scale_factors_[level]);
+    k.pt = LevelToImage(k.pt / nominal, gray.size(), pyramid[level].size());
   }
   return out;
 }

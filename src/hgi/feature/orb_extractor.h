@@ -55,11 +55,15 @@ class OrbExtractor {
 
 /// Keeps at most `count` corners spread over the region by recursive quadtree splits, the
 /// strongest (by response) of each final node; as ORB-SLAM's DistributeOctTree.
-std::vector<cv::KeyPoint> DistributeQuadtree(const std::vector<cv::KeyPoint>& corners, const cv::Rect2f& region,
-                                             int count);
+std::vector<cv::KeyPoint> DistributeQuadtree(const std::vector<cv::KeyPoint>& corners,
+                                             const cv::Rect2f& region, int count);
 
 /// Orientation (degrees, [0,360)) by the intensity centroid of the circular patch around pt.
 float IntensityCentroidAngle(const cv::Mat& image, cv::Point2f pt, const std::vector<int>& umax);
+
+/// Level-0 position of point `p` of a pyramid level of size `level` built from an image of size
+/// `image` by cv::resize (pixel centres at integer coordinates on both).
+cv::Point2f LevelToImage(cv::Point2f p, cv::Size image, cv::Size level);
 
 /// Hamming distance between two 32-byte ORB descriptors.
 int HammingDistance(const uchar* a, const uchar* b);

@@ -18,8 +18,10 @@ cv::Mat TexturedImage(cv::Size size, int seed) {
     const cv::Point p(rng.uniform(0, size.width), rng.uniform(0, size.height));
     const int r = rng.uniform(3, 25);
     const cv::Scalar c(rng.uniform(0, 255));
-    if (i % 2) cv::rectangle(img, p, p + cv::Point(r, rng.uniform(3, 25)), c, cv::FILLED);
-    else cv::circle(img, p, r, c, cv::FILLED);
+    if (i % 2)
+      cv::rectangle(img, p, p + cv::Point(r, rng.uniform(3, 25)), c, cv::FILLED);
+    else
+      cv::circle(img, p, r, c, cv::FILLED);
   }
   cv::GaussianBlur(img, img, cv::Size(3, 3), 0.8);
   return img;
@@ -91,8 +93,10 @@ TEST(OrbExtractor, OrientationTurnsWithTheImage) {
   cv::circle(img, {58, 50}, 4, cv::Scalar(255), cv::FILLED);
   cv::Mat down;
   cv::rotate(img, down, cv::ROTATE_90_CLOCKWISE);
-  const float right = IntensityCentroidAngle(img, {50, 50}, {15, 15, 15, 15, 14, 14, 14, 13, 13, 12, 11, 10, 9, 8, 6, 3});
-  const float below = IntensityCentroidAngle(down, {49, 50}, {15, 15, 15, 15, 14, 14, 14, 13, 13, 12, 11, 10, 9, 8, 6, 3});
+  const float right = IntensityCentroidAngle(
+      img, {50, 50}, {15, 15, 15, 15, 14, 14, 14, 13, 13, 12, 11, 10, 9, 8, 6, 3});
+  const float below = IntensityCentroidAngle(
+      down, {49, 50}, {15, 15, 15, 15, 14, 14, 14, 13, 13, 12, 11, 10, 9, 8, 6, 3});
   EXPECT_NEAR(right, 0.0f, 2.0f);
   EXPECT_NEAR(below, 90.0f, 2.0f);
 }
@@ -101,8 +105,11 @@ TEST(DistributeQuadtree, KeepsStrongestAndSpreadsOut) {
   // A dense cluster in one corner and sparse corners elsewhere: the quadtree keeps the
   // sparse ones and only a few of the cluster.
   std::vector<cv::KeyPoint> corners;
-  for (int i = 0; i < 200; ++i) corners.emplace_back(cv::Point2f(5.f + float(i % 10) * 0.5f, 5.f + float(i / 10) * 0.5f), 7.f, -1.f, 100.f + float(i));
-  for (int i = 0; i < 20; ++i) corners.emplace_back(cv::Point2f(50.f + float(i) * 20.f, 300.f), 7.f, -1.f, 1.f);
+  for (int i = 0; i < 200; ++i)
+    corners.emplace_back(cv::Point2f(5.f + float(i % 10) * 0.5f, 5.f + float(i / 10) * 0.5f), 7.f,
+                         -1.f, 100.f + float(i));
+  for (int i = 0; i < 20; ++i)
+    corners.emplace_back(cv::Point2f(50.f + float(i) * 20.f, 300.f), 7.f, -1.f, 1.f);
   const auto kept = DistributeQuadtree(corners, cv::Rect2f(0, 0, 480, 480), 40);
   EXPECT_LE(kept.size(), 40u);
   int sparse = 0;
@@ -125,6 +132,42 @@ TEST(HammingDistance, CountsDifferingBits) {
   b[31] = 0x01;
   EXPECT_EQ(HammingDistance(a, b), 9);
   EXPECT_EQ(HammingDistance(a, a), 0);
+}
+
+}  // namespace
+}  // namespace hgi::feature
+
+namespace hgi::feature {
+namespace {
+
+// A blob at a known sub-pixel position, shrunk as the pyramid shrinks a level, is found back at
+// its level-0 position through LevelToImage; the nominal scale alone misses by up to a pixel.
+TEST(OrbExtractor, LevelCoordinatesMapBackToTheImage) {
+  const cv::Size image(613, 185);
+  const cv::Point2f truth(541.3f, 163.7f);
+  cv::Mat img(image, CV_32F);
+  for (int y = 0; y < img.rows; ++y)
+    for (int x = 0; x < img.cols; ++x)
+      img.at<float>(y, x) =
+          std::exp(-((x - truth.x) * (x - truth.x) + (y - truth.y) * (y - truth.y)) / 18.0f);
+  const OrbExtractor orb;
+  for (std::size_t level = 1; level < orb.scaleFactors().size(); ++level) {
+    const double s = orb.scaleFactors()[level];
+    const cv::Size size(static_cast<int>(std::lround(image.width / s)),
+                        static_cast<int>(std::lround(image.height / s)));
+    cv::Mat small;
+    cv::resize(img, small, size, 0, 0, cv::INTER_LINEAR);
+    // Centroid of the blob at the level.
+    double sw = 0, sx = 0, sy = 0;
+    for (int y = 0; y < small.rows; ++y)
+      for (int x = 0; x < small.cols; ++x) {
+        const double w = small.at<float>(y, x);
+        sw += w, sx += w * x, sy += w * y;
+      }
+    const cv::Point2f at_level(static_cast<float>(sx / sw), static_cast<float>(sy / sw));
+    const cv::Point2f mapped = LevelToImage(at_level, image, size);
+    EXPECT_LT(cv::norm(mapped - truth), 0.15) << "level " << level;
+  }
 }
 
 }  // namespace

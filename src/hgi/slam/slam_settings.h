@@ -23,7 +23,6 @@ struct SlamSettings {
   MatcherSettings matcher;
   PoseOptimizerSettings pose;
   BundleAdjustmentSettings bundle_adjustment;
-  CovisibilitySettings covisibility;
   DescriptorPlaceSettings place;
   double fps = 0;  ///< Camera.fps; 0 = unknown
 

@@ -144,7 +144,7 @@ void LocalMapping::processNewKeyFrame(const std::shared_ptr<KeyFrame>& keyframe)
       recent_points_.push_back(point);
     }
   }
-  keyframe->updateConnections();
+  keyframe->updateConnections(settings_.covisibility);
   map_.addKeyFrame(keyframe);
 }
 
@@ -267,7 +267,7 @@ void LocalMapping::searchInNeighbors(const std::shared_ptr<KeyFrame>& keyframe) 
     point->computeDistinctiveDescriptor();
     point->updateNormalAndDepth();
   }
-  keyframe->updateConnections();
+  keyframe->updateConnections(settings_.covisibility);
 }
 
 void LocalMapping::cullKeyFrames(const std::shared_ptr<KeyFrame>& keyframe) {

@@ -11,6 +11,8 @@ MappingSettings MappingSettings::FromSettings(const io::Settings& s) {
   o.max_parallax_cos = s.getDouble("LocalMapping.maxParallaxCos", o.max_parallax_cos);
   o.fuse_duplicates = s.getBool("LocalMapping.fuseDuplicates", o.fuse_duplicates);
   o.cull_keyframes = s.getBool("LocalMapping.cullKeyFrames", o.cull_keyframes);
+  o.covisibility.min_shared_points =
+      s.getInt("Covisibility.minSharedPoints", o.covisibility.min_shared_points);
   return o;
 }
 

@@ -4,10 +4,12 @@
 #include <cstddef>
 
 #include "hgi/io/settings.h"
+#include "hgi/slam/data/keyframe.h"
 
 namespace hgi::slam {
 
 struct MappingSettings {
+  CovisibilitySettings covisibility;
   // Recent map point culling (MapPointCulling).
   float min_found_ratio = 0.25f;     ///< GetFoundRatio() < 0.25 culls
   int culling_keyframe_span = 2;     ///< after two keyframes a point needs cnThObs observations
