@@ -33,6 +33,7 @@ struct RunOptions {
   std::string loop = "none";
   std::string out = "slam_output";
   bool sequential = false;
+  bool live = false;
   long max_frames = -1;
 };
 
@@ -59,7 +60,7 @@ void Run(const RunOptions& o) {
     throw InputError(o.path, "no calibration found with the sequence; give one with --settings");
   const slam::SlamSettings settings = LoadSettings(o, *source);
 
-  slam::System system(camera->camera, settings, slam::SystemOptions{o.sequential});
+  slam::System system(camera->camera, settings, slam::SystemOptions{o.sequential, o.live});
   spdlog::info("{}: {} frames, {} ({}), place recognition: {}, {}", o.path, source->size(),
                camera->camera.describe(), camera->origin, system.place().name(),
                o.sequential ? "sequential" : "local mapping in its own thread");
@@ -144,6 +145,8 @@ void RegisterRunCommand(CLI::App& app) {
   cmd->add_option("--out", opts->out, "Output folder")->capture_default_str();
   cmd->add_flag("--sequential", opts->sequential,
                 "Run every stage in lockstep in one thread (reproducible)");
+  cmd->add_flag("--live", opts->live,
+                "Treat input as a live camera: tracking never waits for local mapping (ORB-SLAM2)");
   cmd->add_option("--max-frames", opts->max_frames, "Stop after this many frames (-1: all)")
       ->capture_default_str();
   cmd->callback([opts] { Run(*opts); });

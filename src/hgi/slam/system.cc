@@ -9,9 +9,11 @@
 
 namespace hgi::slam {
 
-System::System(const geometry::PinholeCamera& camera, const SlamSettings& settings,
+System::System(const geometry::PinholeCamera& camera, const SlamSettings& slam_settings,
                SystemOptions options, std::unique_ptr<PlaceRecognizer> place)
     : options_(options), place_(std::move(place)), map_(std::make_unique<Map>()) {
+  SlamSettings settings = slam_settings;
+  settings.tracking.live = settings.mapping.live = options.live && !options.sequential;
   if (!place_)
     place_ = std::make_unique<DescriptorPlaceRecognizer>(settings.place, settings.matcher);
   PlaceRecognizer* database = place_.get();

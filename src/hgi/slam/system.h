@@ -21,6 +21,9 @@ class PlaceRecognizer;
 struct SystemOptions {
   /// Every stage runs in the caller's thread, one after the other: reproducible runs.
   bool sequential = false;
+  /// Frames come from a live camera: tracking never waits for local mapping, which skips
+  /// work when it falls behind (ORB-SLAM2's behaviour). Off for recordings.
+  bool live = false;
 };
 
 struct TrajectoryPoint {

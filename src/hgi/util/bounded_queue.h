@@ -67,6 +67,11 @@ class BoundedQueue {
     not_empty_.notify_all();
     not_full_.notify_all();
   }
+  /// Waits until fewer than `n` items are queued or the queue is closed.
+  void waitUntilSizeBelow(std::size_t n) {
+    std::unique_lock lock(mutex_);
+    not_full_.wait(lock, [&] { return closed_ || items_.size() < n; });
+  }
   std::size_t size() const {
     std::lock_guard lock(mutex_);
     return items_.size();

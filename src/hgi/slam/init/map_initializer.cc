@@ -60,7 +60,10 @@ InitializationOutcome MapInitializer::process(Frame& frame, Map& map,
     out.status = status.str();
     return out;
   }
-  const TwoViewReconstruction reconstruction(frame.camera->pinhole.K(), settings_);
+  // Every attempt draws new RANSAC sets, as ORB-SLAM2's once-seeded generator does.
+  InitializerSettings attempt_settings = settings_;
+  attempt_settings.ransac_seed = settings_.ransac_seed + attempts_++;
+  const TwoViewReconstruction reconstruction(frame.camera->pinhole.K(), attempt_settings);
   const TwoViewResult result =
       reconstruction.reconstruct(reference_->keypoints, frame.keypoints, matches_);
   status.setf(std::ios::fixed);

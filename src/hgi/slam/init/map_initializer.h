@@ -4,6 +4,7 @@
 // the two-view reconstruction succeeds builds a two-keyframe map, refines it by full bundle
 // adjustment and scales it to a median scene depth of 1. Until then it reports why not.
 
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -49,6 +50,7 @@ class MapInitializer {
   std::optional<Frame> reference_;
   std::vector<cv::Point2f> prev_matched_;
   std::vector<int> matches_;
+  std::uint32_t attempts_ = 0;  ///< reconstructions tried (seeds their RANSAC)
 };
 
 }  // namespace hgi::slam

@@ -23,6 +23,7 @@ namespace hgi::slam {
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
+constexpr int kMaxAttempts = 5;
 
 double AngleBetween(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0)) / kDeg;
@@ -99,7 +100,12 @@ std::optional<geometry::SE3> Initialize(const cv::Mat& img1, const cv::Mat& img2
   DescriptorPlaceRecognizer place;
   MapInitializer initializer(settings, MatcherSettings{}, BundleAdjustmentSettings{});
   initializer.process(f1, map, place);
-  const InitializationOutcome out = initializer.process(f2, map, place);
+  // The initialiser retries on every new frame; here the second view is shown again.
+  InitializationOutcome out;
+  for (int attempt = 0; attempt < kMaxAttempts && !out.initialized; ++attempt) {
+    Frame again = f2;
+    out = initializer.process(again, map, place);
+  }
   *status = out.status;
   if (!out.initialized) return std::nullopt;
   return out.second->pose() * out.first->inversePose();

@@ -54,11 +54,35 @@ void LocalMapping::stopThread() {
 }
 
 bool LocalMapping::insertKeyFrame(const std::shared_ptr<KeyFrame>& keyframe) {
-  abort_ba_ = true;
-  return queue_.tryPush(keyframe);
+  if (settings_.live) abort_ba_ = true;
+  {
+    // Counted before the push so that the worker can never finish an uncounted keyframe.
+    std::lock_guard lock(progress_mutex_);
+    ++inserted_;
+  }
+  if (queue_.tryPush(keyframe)) return true;
+  std::lock_guard lock(progress_mutex_);
+  --inserted_;
+  return false;
 }
 
-bool LocalMapping::acceptsKeyFrames() const { return !busy_ && queue_.empty(); }
+bool LocalMapping::acceptsKeyFrames() const {
+  std::lock_guard lock(progress_mutex_);
+  return finished_ == inserted_;
+}
+
+void LocalMapping::waitUntilIdle() {
+  std::unique_lock lock(progress_mutex_);
+  progress_cv_.wait(lock, [&] { return finished_ == inserted_; });
+}
+
+void LocalMapping::markFinished() {
+  {
+    std::lock_guard lock(progress_mutex_);
+    ++finished_;
+  }
+  progress_cv_.notify_all();
+}
 
 void LocalMapping::run() {
   while (auto keyframe = queue_.pop()) {
@@ -69,18 +93,16 @@ void LocalMapping::run() {
       reset_done_.notify_all();
       continue;
     }
-    busy_ = true;
     process(*keyframe);
-    busy_ = false;
+    markFinished();
   }
 }
 
 void LocalMapping::processQueued() {
   while (auto keyframe = queue_.tryPop()) {
     if (!*keyframe) continue;
-    busy_ = true;
     process(*keyframe);
-    busy_ = false;
+    markFinished();
   }
 }
 
@@ -98,8 +120,8 @@ void LocalMapping::reset() {
 }
 
 void LocalMapping::clearState() {
-  while (queue_.tryPop()) {
-  }
+  while (auto keyframe = queue_.tryPop())
+    if (*keyframe) markFinished();
   recent_points_.clear();
 }
 
@@ -108,9 +130,10 @@ void LocalMapping::process(const std::shared_ptr<KeyFrame>& keyframe) {
   processNewKeyFrame(keyframe);
   cullRecentPoints(keyframe);
   createNewMapPoints(keyframe);
-  if (queue_.empty() && settings_.fuse_duplicates) searchInNeighbors(keyframe);
+  const bool skip = settings_.live && !queue_.empty();
+  if (!skip && settings_.fuse_duplicates) searchInNeighbors(keyframe);
   abort_ba_ = false;
-  if (queue_.empty()) {
+  if (!(settings_.live && !queue_.empty())) {
     if (map_.numKeyFrames() > 2) {
       ThreadCpuTimer ba_timer;
       // In lockstep nothing can interrupt, so the result does not depend on timing.
@@ -180,7 +203,7 @@ void LocalMapping::createNewMapPoints(const std::shared_ptr<KeyFrame>& keyframe)
   const float ratio_factor = settings_.scale_consistency_factor * cam.scale_factor;
 
   for (std::size_t n = 0; n < neighbours.size(); ++n) {
-    if (n > 0 && !queue_.empty()) return;
+    if (settings_.live && n > 0 && !queue_.empty()) return;
     const auto& other = neighbours[n];
     if (other->isBad()) continue;
     const Eigen::Vector3d O2 = other->cameraCenter();

@@ -7,6 +7,7 @@
 
 #include <atomic>
 #include <condition_variable>
+#include <cstdint>
 #include <list>
 #include <memory>
 #include <mutex>
@@ -40,8 +41,10 @@ class LocalMapping {
 
   /// Queues a keyframe (never blocks); false when the queue is full.
   bool insertKeyFrame(const std::shared_ptr<KeyFrame>& keyframe);
-  /// Idle and nothing queued: tracking may insert a keyframe now.
+  /// Every inserted keyframe processed: tracking may insert a keyframe now.
   bool acceptsKeyFrames() const;
+  /// Blocks the caller until every inserted keyframe has been processed.
+  void waitUntilIdle();
   /// Asks a running local bundle adjustment to stop early.
   void interruptBA() { abort_ba_ = true; }
   std::size_t queued() const { return queue_.size(); }
@@ -66,6 +69,7 @@ class LocalMapping {
   void searchInNeighbors(const std::shared_ptr<KeyFrame>& keyframe);
   void cullKeyFrames(const std::shared_ptr<KeyFrame>& keyframe);
   void clearState();
+  void markFinished();
 
   MappingSettings settings_;
   MatcherSettings matcher_;
@@ -76,7 +80,9 @@ class LocalMapping {
   /// Queued keyframes; a null entry asks the thread to reset.
   BoundedQueue<std::shared_ptr<KeyFrame>> queue_;
   std::thread thread_;
-  std::atomic<bool> busy_{false};
+  mutable std::mutex progress_mutex_;
+  std::condition_variable progress_cv_;
+  std::uint64_t inserted_ = 0, finished_ = 0;  ///< keyframes handed in and processed
   std::atomic<bool> abort_ba_{false};
   std::list<std::shared_ptr<MapPoint>> recent_points_;  ///< mapping thread only
 

@@ -30,6 +30,10 @@ struct MappingSettings {
   bool cull_keyframes = true;     ///< off only for experiments
   int redundancy_observers = 3;   ///< thObs: points seen by three other keyframes
   float redundancy_ratio = 0.9f;  ///< nRedundantObservations > 0.9 nMPs
+  /// Live input (ORB-SLAM2's behaviour): a new keyframe interrupts bundle adjustment, and
+  /// fusion, bundle adjustment and culling are skipped while keyframes wait. Off for
+  /// recordings: every keyframe gets every step, as in sequential mode.
+  bool live = false;
   /// Keyframes waiting for local mapping at most (tracking skips a keyframe when full).
   std::size_t queue_capacity = 8;
 

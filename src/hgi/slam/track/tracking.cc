@@ -79,6 +79,13 @@ FrameRecord Tracking::track(const cv::Mat& gray, double timestamp) {
   record.orb_ms = orb_timer.elapsedMs();
   Frame frame(next_frame_id_++, timestamp, std::move(features), camera_);
 
+  // Recordings: the frame after a keyframe waits until local mapping has finished it, so every
+  // keyframe decision sees the map it would see in sequential mode. Extraction above overlaps
+  // the mapping; the wait happens before the map lock, which local mapping needs.
+  if (!settings_.tracking.live && keyframe_pending_) {
+    mapping_.waitUntilIdle();
+    keyframe_pending_ = false;
+  }
   bool reset = false;
   {
     std::lock_guard lock(map_.update_mutex);
@@ -106,6 +113,7 @@ void Tracking::initialize(Frame& frame, FrameRecord* record) {
 
   mapping_.insertKeyFrame(outcome.first);
   mapping_.insertKeyFrame(outcome.second);
+  keyframe_pending_ = true;
   local_map_.set({outcome.second, outcome.first}, map_.mapPoints());
   reference_keyframe_ = outcome.second;
   last_keyframe_ = outcome.second;
@@ -283,16 +291,18 @@ bool Tracking::needNewKeyFrame(const Frame& frame, int inliers) const {
   const int min_observations = keyframes <= 2 ? 2 : settings_.tracking.keyframe_min_observations;
   const int reference_matches = reference_keyframe_->trackedMapPoints(min_observations);
   const bool mapping_idle = mapping_.acceptsKeyFrames();
+  // Live input needs an idle local mapping; recordings always have one (see track()).
+  const bool mapping_ready = mapping_idle || !settings_.tracking.live;
   const bool waited_max = frame.id >= last_keyframe_frame_id_ + max_frames;
-  const bool waited_min_and_idle =
+  const bool waited_min_and_ready =
       frame.id >=
           last_keyframe_frame_id_ + static_cast<std::uint64_t>(settings_.tracking.min_frames) &&
-      mapping_idle;
+      mapping_ready;
   const bool tracking_weak = inliers < settings_.tracking.keyframe_reference_ratio *
                                            static_cast<float>(reference_matches) &&
                              inliers > settings_.tracking.keyframe_min_inliers;
-  if (!(waited_max || waited_min_and_idle) || !tracking_weak) return false;
-  if (mapping_idle) return true;
+  if (!(waited_max || waited_min_and_ready) || !tracking_weak) return false;
+  if (mapping_idle || !settings_.tracking.live) return true;
   mapping_.interruptBA();
   return false;
 }
@@ -300,6 +310,7 @@ bool Tracking::needNewKeyFrame(const Frame& frame, int inliers) const {
 void Tracking::createKeyFrame(Frame& frame) {
   auto keyframe = std::make_shared<KeyFrame>(map_.newKeyFrameId(), frame);
   if (!mapping_.insertKeyFrame(keyframe)) return;
+  keyframe_pending_ = true;
   reference_keyframe_ = keyframe;
   frame.reference_keyframe = keyframe;
   last_keyframe_ = keyframe;
@@ -320,6 +331,7 @@ void Tracking::resetMap() {
   last_keyframe_frame_id_ = 0;
   last_relocalization_frame_id_ = 0;
   poses_.clear();
+  keyframe_pending_ = false;
   ++resets_;
 }
 

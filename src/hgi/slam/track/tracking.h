@@ -108,6 +108,7 @@ class Tracking {
   std::shared_ptr<KeyFrame> last_keyframe_;
   std::uint64_t last_keyframe_frame_id_ = 0;
   std::uint64_t last_relocalization_frame_id_ = 0;
+  bool keyframe_pending_ = false;  ///< a keyframe went to local mapping since the last frame
   std::vector<RelativePose> poses_;
   int relocalizations_ = 0, resets_ = 0;
   TimingStats track_timing_, orb_timing_;

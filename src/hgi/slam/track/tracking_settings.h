@@ -25,6 +25,11 @@ struct TrackingSettings {
   int local_min_inliers_after_relocalisation = 50;
   int frames_with_relocalisation_radius = 2;  ///< mnLastRelocFrameId + 2
   // Keyframe decision (NeedNewKeyFrame).
+  /// Live input (ORB-SLAM2's behaviour): a monocular keyframe goes only to an idle local
+  /// mapping (otherwise its bundle adjustment is interrupted and tracking carries on). Off for
+  /// recordings: the keyframe is queued anyway and the next frame waits until local mapping has
+  /// taken it, so tracking never runs ahead of the map however fast frames are read.
+  bool live = false;
   int min_frames = 0;  ///< mMinFrames
   int max_frames = 0;  ///< mMaxFrames; 0 = the camera rate (ORB-SLAM2: fps, 30 if unknown)
   float keyframe_reference_ratio = 0.9f;  ///< thRefRatio for monocular
