@@ -15,9 +15,11 @@ struct InitializerSettings {
   int min_matches = 100;
   float match_window = 100.0f;  ///< SearchForInitialization window (pixels, 100)
   float match_nn_ratio = 0.9f;  ///< ORBmatcher(0.9, true) for initialisation
-  /// Match every keypoint (all levels) instead of level 0 within the window: for two views
-  /// far apart, such as a wide-baseline pair (not ORB-SLAM2; off by default).
-  bool exhaustive_matching = false;
+  /// Match every keypoint, at every level, against every keypoint of the reference, instead of
+  /// ORB-SLAM2's level-0 search in a window around the previous match. With forward motion the
+  /// window search falls short: 85 matches between consecutive real KITTI frames (it needs
+  /// 100), against 460 exhaustively; it costs a few milliseconds per frame until the map exists.
+  bool exhaustive_matching = true;
   float exhaustive_nn_ratio = 0.8f;  ///< ratio test of the exhaustive search
   float sigma = 1.0f;                ///< keypoint noise in pixels (Initializer sigma = 1.0)
   int ransac_iterations = 200;       ///< Initializer max iterations (200)
