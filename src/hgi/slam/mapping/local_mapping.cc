@@ -194,7 +194,8 @@ void LocalMapping::cullRecentPoints(const std::shared_ptr<KeyFrame>& keyframe) {
 
 void LocalMapping::createNewMapPoints(const std::shared_ptr<KeyFrame>& keyframe) {
   const auto neighbours = keyframe->bestCovisibles(settings_.triangulation_neighbours);
-  const OrbMatcher matcher(settings_.triangulation_nn_ratio, false, matcher_);
+  const OrbMatcher matcher(settings_.triangulation_nn_ratio,
+                           settings_.triangulation_check_orientation, matcher_);
   const CameraGeometry& cam = *keyframe->camera;
   const geometry::SE3 T1 = keyframe->pose();
   const Eigen::Matrix3d R1 = T1.rotationMatrix();

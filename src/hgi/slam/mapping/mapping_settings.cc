@@ -13,6 +13,12 @@ MappingSettings MappingSettings::FromSettings(const io::Settings& s) {
   o.cull_keyframes = s.getBool("LocalMapping.cullKeyFrames", o.cull_keyframes);
   o.covisibility.min_shared_points =
       s.getInt("Covisibility.minSharedPoints", o.covisibility.min_shared_points);
+  o.min_found_ratio =
+      static_cast<float>(s.getDouble("LocalMapping.minFoundRatio", o.min_found_ratio));
+  o.triangulation_nn_ratio = static_cast<float>(
+      s.getDouble("LocalMapping.triangulationNnRatio", o.triangulation_nn_ratio));
+  o.triangulation_check_orientation =
+      s.getBool("LocalMapping.triangulationCheckOrientation", o.triangulation_check_orientation);
   return o;
 }
 

@@ -17,11 +17,14 @@ struct MappingSettings {
   int culling_watch_span = 3;        ///< points older than three keyframes are trusted
   // Triangulation (CreateNewMapPoints).
   std::size_t triangulation_neighbours = 20;  ///< nn = 20 for monocular
-  float triangulation_nn_ratio = 0.6f;        ///< ORBmatcher matcher(0.6, false)
-  float min_baseline_depth_ratio = 0.01f;     ///< ratioBaselineDepth < 0.01: skip the pair
-  double max_parallax_cos = 0.9998;           ///< cosParallaxRays < 0.9998
-  float triangulation_chi2 = 5.991f;          ///< reprojection bound per view (2 dof, 95%)
-  float scale_consistency_factor = 1.5f;      ///< ratioFactor = 1.5 * scale factor
+  /// ORB-SLAM2 builds ORBmatcher matcher(0.6, false) here but its BoW search applies no ratio:
+  /// 1 = no ratio test, as there.
+  float triangulation_nn_ratio = 1.0f;
+  bool triangulation_check_orientation = false;  ///< ORBmatcher(..., false)
+  float min_baseline_depth_ratio = 0.01f;        ///< ratioBaselineDepth < 0.01: skip the pair
+  double max_parallax_cos = 0.9998;              ///< cosParallaxRays < 0.9998
+  float triangulation_chi2 = 5.991f;             ///< reprojection bound per view (2 dof, 95%)
+  float scale_consistency_factor = 1.5f;         ///< ratioFactor = 1.5 * scale factor
   // Duplicate fusion (SearchInNeighbors).
   std::size_t fusion_neighbours = 20;        ///< nn = 20
   std::size_t fusion_second_neighbours = 5;  ///< GetBestCovisibilityKeyFrames(5)

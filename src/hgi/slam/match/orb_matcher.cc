@@ -274,25 +274,28 @@ std::vector<std::pair<std::size_t, std::size_t>> OrbMatcher::searchForTriangulat
     const double c = k1.pt.x * F12(0, 2) + k1.pt.y * F12(1, 2) + F12(2, 2);
     const double norm2 = a * a + b * b;
     if (norm2 <= 0) continue;
-    int best = settings_.th_low + 1;
-    int best_index = -1;
+    BestTwo best;
     for (std::size_t i2 : free2) {
       if (taken2[i2]) continue;
       const cv::KeyPoint& k2 = kf2.keypoints[i2];
       const double num = a * k2.pt.x + b * k2.pt.y + c;
       const double level_sigma2 = camera.level_sigma2[static_cast<std::size_t>(k2.octave)];
       if (num * num / norm2 >= settings_.epipolar_chi2 * level_sigma2) continue;
-      const int d = feature::HammingDistance(kf1.descriptor(i1), kf2.descriptor(i2));
-      if (d >= best) continue;
       if (epipole_in_front) {
         const double ex = epipole.x() - k2.pt.x, ey = epipole.y() - k2.pt.y;
         if (ex * ex + ey * ey < settings_.epipole_min_distance2 *
                                     camera.scale_factors[static_cast<std::size_t>(k2.octave)])
           continue;
       }
-      best = d;
-      best_index = static_cast<int>(i2);
+      best.offer(feature::HammingDistance(kf1.descriptor(i1), kf2.descriptor(i2)),
+                 static_cast<int>(i2), 0);
     }
+    if (best.best > settings_.th_low) continue;
+    // A ratio below 1 asks for a distinctive best match along the band.
+    if (nn_ratio_ < 1.0f && best.second != INT_MAX &&
+        static_cast<float>(best.best) >= nn_ratio_ * static_cast<float>(best.second))
+      continue;
+    const int best_index = best.best_index;
     if (best_index < 0) continue;
     taken2[static_cast<std::size_t>(best_index)] = true;
     match_of1[i1] = best_index;
