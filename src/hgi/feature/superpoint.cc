@@ -1,0 +1,105 @@
+#include "hgi/feature/superpoint.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+
+#include "hgi/feature/onnx_model.h"
+#include "hgi/util/error.h"
+
+namespace hgi::feature {
+
+namespace {
+
+const std::vector<cv::String> kOutputNames = {"semi", "desc"};
+// Side of the gray probe image used to check a model's outputs when it is loaded.
+constexpr int kProbeSide = 4 * kSuperPointCell;
+
+int RoundToCell(double v) {
+  return std::max(kSuperPointCell,
+                  static_cast<int>(std::lround(v / kSuperPointCell)) * kSuperPointCell);
+}
+
+}  // namespace
+
+cv::Size SuperPointWorkingSize(cv::Size image, int width) {
+  const int w = width > 0
+                    ? width
+                    : std::max(kSuperPointCell, image.width / kSuperPointCell * kSuperPointCell);
+  const int h = RoundToCell(static_cast<double>(w) * image.height / image.width);
+  return {w, h};
+}
+
+SuperPointDnnExtractor::SuperPointDnnExtractor(const std::string& model_path,
+                                               const SuperPointSettings& settings)
+    : path_(model_path), settings_(settings) {
+  net_ = LoadOnnxModel(path_);
+  SuperPointTensors probe;
+  try {
+    QuietOpenCvLog quiet;
+    probe = infer(cv::Mat::zeros(kProbeSide, kProbeSide, CV_8U));
+  } catch (const cv::Exception& e) {
+    throw InputError(path_,
+                     "not a SuperPoint model (needs input [1,1,H,W] and outputs semi, desc): " +
+                         std::string(e.err));
+  }
+  const int cells = kProbeSide / kSuperPointCell;
+  const auto has_shape = [&](const cv::Mat& m, int channels) {
+    return m.dims == 4 && m.size[0] == 1 && (channels == 0 || m.size[1] == channels) &&
+           m.size[2] == cells && m.size[3] == cells;
+  };
+  if (!has_shape(probe.semi, kSuperPointSemiChannels) || !has_shape(probe.desc, 0))
+    throw InputError(path_,
+                     "not a SuperPoint model: expected semi [1,65,H/8,W/8] and desc [1,D,H/8,W/8]");
+  descriptor_size_ = probe.desc.size[1];
+}
+
+SuperPointTensors SuperPointDnnExtractor::infer(const cv::Mat& gray_working) {
+  CV_Assert(gray_working.type() == CV_8U && gray_working.cols % kSuperPointCell == 0 &&
+            gray_working.rows % kSuperPointCell == 0);
+  net_.setInput(cv::dnn::blobFromImage(gray_working, 1.0 / 255.0));
+  std::vector<cv::Mat> outputs;
+  net_.forward(outputs, kOutputNames);
+  // The network reuses its output buffers on the next forward.
+  return {outputs.at(0).clone(), outputs.at(1).clone()};
+}
+
+GeometricFeatures SuperPointDnnExtractor::extract(const cv::Mat& gray, StageTimes* times) {
+  CV_Assert(gray.type() == CV_8U);
+  const cv::Size working = SuperPointWorkingSize(gray.size(), settings_.width);
+  SuperPointTensors tensors;
+  {
+    ScopedStage stage(times, "superpoint_inference");
+    cv::Mat resized;
+    if (working == gray.size())
+      resized = gray;
+    else
+      cv::resize(gray, resized, working, 0, 0, cv::INTER_AREA);
+    tensors = infer(resized);
+  }
+  ScopedStage stage(times, "superpoint_postprocess");
+  GeometricFeatures features = PostprocessSuperPoint(tensors, settings_.postprocess);
+  // Pixel centres map onto pixel centres, as cv::resize samples them.
+  const float sx = static_cast<float>(gray.cols) / working.width;
+  const float sy = static_cast<float>(gray.rows) / working.height;
+  for (cv::KeyPoint& kp : features.keypoints) {
+    kp.pt = {(kp.pt.x + 0.5f) * sx - 0.5f, (kp.pt.y + 0.5f) * sy - 0.5f};
+    kp.size *= sx;
+  }
+  return features;
+}
+
+SiftExtractor::SiftExtractor(int max_keypoints)
+    : sift_(cv::SIFT::create(std::max(0, max_keypoints))) {}
+
+GeometricFeatures SiftExtractor::extract(const cv::Mat& gray, StageTimes* times) {
+  ScopedStage stage(times, "sift");
+  GeometricFeatures f;
+  sift_->detectAndCompute(gray, cv::noArray(), f.keypoints, f.descriptors);
+  if (f.descriptors.empty()) f.descriptors.create(0, kSiftDescriptorSize, CV_32F);
+  NormalizeRowsL2(f.descriptors);
+  return f;
+}
+
+}  // namespace hgi::feature

@@ -1,0 +1,75 @@
+#pragma once
+// Geometric feature extractors behind one interface: SuperPoint through OpenCV dnn from an
+// ONNX file (the HGI paper's geometric features), and SIFT as the model-free fallback.
+// Both return keypoints in image coordinates and L2-normalised float descriptors.
+
+#include <memory>
+#include <string>
+
+#include <opencv2/core.hpp>
+#include <opencv2/dnn.hpp>
+#include <opencv2/features2d.hpp>
+
+#include "hgi/feature/geometric_features.h"
+#include "hgi/feature/superpoint_postprocess.h"
+#include "hgi/util/stage_timer.h"
+
+namespace hgi::feature {
+
+struct SuperPointSettings {
+  /// HGI.SuperPoint.width: working width in px, a multiple of 8 (0 = the image's own width
+  /// rounded down to a multiple of 8); the height keeps the aspect ratio. Chosen from the
+  /// time/match trade-off measured in docs/FEATURES.md.
+  int width = 512;
+  SuperPointPostprocessSettings postprocess;
+};
+
+class GeometricExtractor {
+ public:
+  virtual ~GeometricExtractor() = default;
+  /// Backend name as reported in summaries ("superpoint-dnn", "sift").
+  virtual std::string name() const = 0;
+  virtual int descriptorSize() const = 0;
+  /// Keypoints and descriptors of an 8-bit gray image. Adds stage times to `times`.
+  virtual GeometricFeatures extract(const cv::Mat& gray, StageTimes* times = nullptr) = 0;
+};
+
+/// The size SuperPoint runs at for an image (width and height multiples of 8).
+cv::Size SuperPointWorkingSize(cv::Size image, int width);
+
+class SuperPointDnnExtractor final : public GeometricExtractor {
+ public:
+  /// Loads the ONNX file and checks its outputs on a small input. Throws InputError naming
+  /// the file when it is missing, unreadable or not a SuperPoint network.
+  SuperPointDnnExtractor(const std::string& model_path, const SuperPointSettings& settings);
+
+  std::string name() const override { return "superpoint-dnn"; }
+  int descriptorSize() const override { return descriptor_size_; }
+  GeometricFeatures extract(const cv::Mat& gray, StageTimes* times = nullptr) override;
+
+  /// Raw network outputs for a gray image already at a valid working size.
+  SuperPointTensors infer(const cv::Mat& gray_working);
+  const SuperPointSettings& settings() const { return settings_; }
+
+ private:
+  std::string path_;
+  SuperPointSettings settings_;
+  cv::dnn::Net net_;
+  int descriptor_size_ = 0;
+};
+
+class SiftExtractor final : public GeometricExtractor {
+ public:
+  /// At most `max_keypoints` SIFT features on the full-resolution image.
+  explicit SiftExtractor(int max_keypoints);
+
+  std::string name() const override { return "sift"; }
+  int descriptorSize() const override { return kSiftDescriptorSize; }
+  GeometricFeatures extract(const cv::Mat& gray, StageTimes* times = nullptr) override;
+
+ private:
+  static constexpr int kSiftDescriptorSize = 128;
+  cv::Ptr<cv::SIFT> sift_;
+};
+
+}  // namespace hgi::feature
