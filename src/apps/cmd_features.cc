@@ -196,6 +196,9 @@ void RunFeatures(const FeaturesOptions& o) {
   for (const auto& [stage, ms] : total.stages()) mean[stage] = ms / static_cast<double>(o.count);
   mean["total"] = total.totalMs() / static_cast<double>(o.count);
   summary["mean_times_ms_per_hgi_frame"] = mean;
+  summary["timing_note"] =
+      "wall-clock ms; the first HGI frame includes one-off network set-up (the first forward at a "
+      "new input size), see bench/hgi_features_bench for steady-state times";
   const fs::path json_path = fs::path(o.out) / "summary.json";
   std::ofstream(json_path) << summary.dump(2) << "\n";
   std::cout << "wrote " << o.count * 3 << " overlays and " << json_path.string() << "\n";

@@ -1,8 +1,10 @@
 #include "hgi/feature/feature_overlays.h"
 
+#include <cmath>
 #include <set>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include <opencv2/imgproc.hpp>
 
@@ -23,18 +25,27 @@ cv::Mat ToBgr(const cv::Mat& gray, double brightness = 1.0) {
   return bgr;
 }
 
-// Text with a dark outline, legible on any background, scaled to the image width.
-void Legend(cv::Mat& image, const std::string& text) {
-  const double scale = std::max(0.4, image.cols / 1600.0);
-  const int thickness = std::max(1, static_cast<int>(scale * 1.5));
-  const cv::Point origin(6, static_cast<int>(18 * scale + 6));
-  cv::putText(image, text, origin, cv::FONT_HERSHEY_SIMPLEX, scale, kBlack, thickness + 2,
-              cv::LINE_AA);
-  cv::putText(image, text, origin, cv::FONT_HERSHEY_SIMPLEX, scale, kWhite, thickness, cv::LINE_AA);
+// Lines of text with a dark outline, legible on any background, scaled to the image width.
+void Legend(cv::Mat& image, const std::vector<std::string>& lines) {
+  constexpr double kPixelsPerScale = 2200;      // a 100-character line fills a 1241 px image
+  constexpr int kLineHeight = 30, kMargin = 6;  // px at scale 1
+  const double scale = std::max(0.4, image.cols / kPixelsPerScale);
+  const int thickness = std::max(1, static_cast<int>(std::lround(scale * 1.5)));
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    const cv::Point origin(kMargin,
+                           static_cast<int>(kLineHeight * scale * double(i + 1)) + kMargin);
+    cv::putText(image, lines[i], origin, cv::FONT_HERSHEY_SIMPLEX, scale, kBlack, thickness + 2,
+                cv::LINE_AA);
+    cv::putText(image, lines[i], origin, cv::FONT_HERSHEY_SIMPLEX, scale, kWhite, thickness,
+                cv::LINE_AA);
+  }
 }
 
+// Identifies a keypoint across the raw, filtered and merged sets by its position, to a
+// quarter pixel (the sets hold copies of the same keypoints).
 std::pair<int, int> PixelKey(const cv::KeyPoint& kp) {
-  return {cvRound(kp.pt.x * 4), cvRound(kp.pt.y * 4)};
+  constexpr float kSubpixels = 4;
+  return {cvRound(kp.pt.x * kSubpixels), cvRound(kp.pt.y * kSubpixels)};
 }
 
 }  // namespace
@@ -67,11 +78,13 @@ cv::Mat DrawGeometricOverlay(const cv::Mat& gray, const HgiFrame& frame) {
       cv::circle(out, kp.pt, kMarkerRadius, kGreen, 1, cv::LINE_AA);
     }
   }
-  Legend(out, "frame " + std::to_string(frame.frame) + "  green: merged " +
-                  std::to_string(merged.size()) + "  blue: from t-1/t+1 " +
-                  std::to_string(from_neighbours) + "  yellow: merge dropped " +
-                  std::to_string(dropped) + "  red: diversity discarded " +
-                  std::to_string(discarded));
+  Legend(out,
+         {"frame " + std::to_string(frame.frame) + ": " + std::to_string(centre.raw.size()) +
+              " keypoints, diversity filter kept " + std::to_string(centre.filtered.size()) +
+              ", triple merge " + std::to_string(frame.geometric.features.size()),
+          "green: merged " + std::to_string(merged.size()) + "  blue: merged from t-1/t+1 " +
+              std::to_string(from_neighbours) + "  yellow: dropped by merge " +
+              std::to_string(dropped) + "  red: diversity-discarded " + std::to_string(discarded)});
   return out;
 }
 
@@ -79,9 +92,10 @@ cv::Mat DrawSalientOverlay(const cv::Mat& gray, const SalientFeatures& salient) 
   cv::Mat out = ToBgr(gray, kDimmedImage);
   for (const auto& kp : salient.keypoints)
     cv::circle(out, kp.pt, kMarkerRadius, kMagenta, 1, cv::LINE_AA);
-  Legend(out, "salient keypoints " + std::to_string(salient.keypoints.size()) + " (patches drawn " +
-                  std::to_string(salient.detection.patches_drawn) + ", empty " +
-                  std::to_string(salient.detection.patches_without_keypoint) + ")");
+  Legend(out,
+         {"salient keypoints " + std::to_string(salient.keypoints.size()) + " (8x8 patches drawn " +
+          std::to_string(salient.detection.patches_drawn) + ", without a pixel above threshold " +
+          std::to_string(salient.detection.patches_without_keypoint) + ")"});
   return out;
 }
 
@@ -91,7 +105,7 @@ cv::Mat DrawSaliencyOverlay(const cv::Mat& gray, const cv::Mat& saliency) {
   cv::applyColorMap(heat8, colour, cv::COLORMAP_INFERNO);
   cv::Mat out;
   cv::addWeighted(colour, kHeatmapWeight, ToBgr(gray), 1.0 - kHeatmapWeight, 0, out);
-  Legend(out, "saliency heatmap (black 0 .. yellow 1)");
+  Legend(out, {"saliency heatmap (black 0 .. yellow 1)"});
   return out;
 }
 

@@ -37,6 +37,7 @@ struct SpectralResidualSettings {
   int size = 64;
 };
 
+/// One model per thread, like the geometric extractors.
 class SaliencyModel {
  public:
   virtual ~SaliencyModel() = default;

@@ -24,9 +24,9 @@ int RoundToCell(double v) {
 }  // namespace
 
 cv::Size SuperPointWorkingSize(cv::Size image, int width) {
-  const int w = width > 0
-                    ? width
-                    : std::max(kSuperPointCell, image.width / kSuperPointCell * kSuperPointCell);
+  // A width that is not a multiple of 8 is rounded down (settings reject it; callers may not).
+  const int requested = width > 0 ? width : image.width;
+  const int w = std::max(kSuperPointCell, requested / kSuperPointCell * kSuperPointCell);
   const int h = RoundToCell(static_cast<double>(w) * image.height / image.width);
   return {w, h};
 }

@@ -24,6 +24,7 @@ struct SuperPointSettings {
   SuperPointPostprocessSettings postprocess;
 };
 
+/// One extractor per thread: the OpenCV dnn backend keeps per-call state in its network.
 class GeometricExtractor {
  public:
   virtual ~GeometricExtractor() = default;
