@@ -11,5 +11,6 @@ void RegisterEvalCommand(CLI::App& app);
 void RegisterSimCommand(CLI::App& app);
 void RegisterDemoCommand(CLI::App& app);
 void RegisterFeaturesCommand(CLI::App& app);
+void RegisterRunCommand(CLI::App& app);
 
 }  // namespace hgi::apps
