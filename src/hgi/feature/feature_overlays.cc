@@ -78,13 +78,13 @@ cv::Mat DrawGeometricOverlay(const cv::Mat& gray, const HgiFrame& frame) {
       cv::circle(out, kp.pt, kMarkerRadius, kGreen, 1, cv::LINE_AA);
     }
   }
-  Legend(out,
-         {"frame " + std::to_string(frame.frame) + ": " + std::to_string(centre.raw.size()) +
-              " keypoints, diversity filter kept " + std::to_string(centre.filtered.size()) +
-              ", triple merge " + std::to_string(frame.geometric.features.size()),
-          "green: merged " + std::to_string(merged.size()) + "  blue: merged from t-1/t+1 " +
-              std::to_string(from_neighbours) + "  yellow: dropped by merge " +
-              std::to_string(dropped) + "  red: diversity-discarded " + std::to_string(discarded)});
+  Legend(out, {"frame " + std::to_string(frame.frame) + ": " + std::to_string(centre.raw.size()) +
+                   " keypoints, diversity filter kept " + std::to_string(centre.filtered.size()) +
+                   ", triple merge " + std::to_string(frame.geometric.features.size()),
+               "green: merged " + std::to_string(merged.size()) + "  blue: merged from t-1/t+1 " +
+                   std::to_string(from_neighbours),
+               "yellow: dropped by merge " + std::to_string(dropped) +
+                   "  red: diversity-discarded " + std::to_string(discarded)});
   return out;
 }
 

@@ -63,18 +63,32 @@ MergedFeatures TripleMerge(const GeometricFeatures& previous, const GeometricFea
   }
 
   std::vector<char> alive(static_cast<std::size_t>(n), 1);
-  const auto redundancy = [&](int i) {
-    const float* row = similarity.ptr<float>(i);
-    float best = kNoPartner;
-    for (int j = 0; j < n; ++j)
-      if (alive[j] && row[j] > best) best = row[j];
-    return best;
+  // Highest and next-highest similarity of i to the kept descriptors of other frames, leaving
+  // out `except`; `partner` is where the highest is.
+  struct Redundancy {
+    float highest = kNoPartner, next = kNoPartner;
+    int partner = -1;
   };
-  const auto entry = [&](int i) {
-    return Entry{redundancy(i), all.source[i] != TripleSource::kCentre, i};
+  const auto measure = [&](int i, int except) {
+    Redundancy r;
+    const float* row = similarity.ptr<float>(i);
+    for (int j = 0; j < n; ++j) {
+      if (!alive[j] || j == except) continue;
+      if (row[j] > r.highest) {
+        r.next = r.highest;
+        r.highest = row[j];
+        r.partner = j;
+      } else if (row[j] > r.next) {
+        r.next = row[j];
+      }
+    }
+    return r;
+  };
+  const auto entry = [&](int i, float redundancy) {
+    return Entry{redundancy, all.source[i] != TripleSource::kCentre, i};
   };
   std::priority_queue<Entry> queue;
-  for (int i = 0; i < n; ++i) queue.push(entry(i));
+  for (int i = 0; i < n; ++i) queue.push(entry(i, measure(i, -1).highest));
 
   // Redundancies only fall as features are removed, so a popped entry whose value is still
   // current is the true maximum (lazy deletion).
@@ -83,12 +97,20 @@ MergedFeatures TripleMerge(const GeometricFeatures& previous, const GeometricFea
     const Entry top = queue.top();
     queue.pop();
     if (!alive[top.index]) continue;
-    const Entry now = entry(top.index);
-    if (now.redundancy < top.redundancy) {
-      queue.push(now);
+    const Redundancy now = measure(top.index, -1);
+    if (now.highest < top.redundancy) {
+      queue.push(entry(top.index, now.highest));
       continue;
     }
-    alive[top.index] = 0;
+    // The maximum belongs to a pair (top, partner) and one of the two goes: the one that stays
+    // more redundant without the other (higher next similarity); on a tie the queue's order
+    // decides (a neighbour frame's descriptor first).
+    int removed = top.index;
+    if (now.partner >= 0 && measure(now.partner, top.index).highest > now.next) {
+      removed = now.partner;
+      queue.push(entry(top.index, now.highest));  // stays; its value is refreshed when popped
+    }
+    alive[removed] = 0;
     --remaining;
   }
 

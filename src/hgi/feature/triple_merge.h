@@ -22,9 +22,11 @@ struct MergedFeatures {
 
 /// Union of the three sets, thinned to `target_count` (kept whole when it is not larger).
 /// Redundancy of a descriptor = its highest cosine similarity to a still-kept descriptor of
-/// another frame; the most redundant one is removed and the others' redundancy updated, until
-/// `target_count` remain. On equal redundancy a neighbour frame's descriptor goes before the
-/// centre's. Output order: previous, centre, next, each in input order.
+/// another frame. The highest redundancy is always shared by a pair; of the two, the one whose
+/// next-highest similarity is higher goes (on a tie, a neighbour frame's before the centre's),
+/// and the others' redundancy is updated, until `target_count` remain. So a point seen in
+/// several frames is kept once, and the least redundant single-frame points fill the rest.
+/// Output order: previous, centre, next, each in input order.
 MergedFeatures TripleMerge(const GeometricFeatures& previous, const GeometricFeatures& centre,
                            const GeometricFeatures& next, std::size_t target_count);
 
