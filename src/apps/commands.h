@@ -10,5 +10,6 @@ void RegisterInfoCommand(CLI::App& app);
 void RegisterEvalCommand(CLI::App& app);
 void RegisterSimCommand(CLI::App& app);
 void RegisterDemoCommand(CLI::App& app);
+void RegisterVocabCommand(CLI::App& app);
 
 }  // namespace hgi::apps

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   hgi::apps::RegisterEvalCommand(app);
   hgi::apps::RegisterSimCommand(app);
   hgi::apps::RegisterDemoCommand(app);
+  hgi::apps::RegisterVocabCommand(app);
 
   try {
     app.parse(argc, argv);
