@@ -12,5 +12,6 @@ void RegisterSimCommand(CLI::App& app);
 void RegisterDemoCommand(CLI::App& app);
 void RegisterFeaturesCommand(CLI::App& app);
 void RegisterRunCommand(CLI::App& app);
+void RegisterVocabCommand(CLI::App& app);
 
 }  // namespace hgi::apps

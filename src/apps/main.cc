@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
   hgi::apps::RegisterSimCommand(app);
   hgi::apps::RegisterDemoCommand(app);
   hgi::apps::RegisterFeaturesCommand(app);
+  hgi::apps::RegisterVocabCommand(app);
 
   try {
     app.parse(argc, argv);
