@@ -25,6 +25,8 @@ int main(int argc, char** argv) {
   hgi::apps::RegisterEvalCommand(app);
   hgi::apps::RegisterSimCommand(app);
   hgi::apps::RegisterDemoCommand(app);
+  hgi::apps::RegisterFeaturesCommand(app);
+  hgi::apps::RegisterVocabCommand(app);
 
   try {
     app.parse(argc, argv);
