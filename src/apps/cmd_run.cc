@@ -13,7 +13,9 @@
 #include "apps/commands.h"
 #include "apps/run_outputs.h"
 #include "apps/sequence_options.h"
+#include "hgi/bow/vocabulary_io.h"
 #include "hgi/slam/data/map.h"
+#include "hgi/slam/place/bow_place_recognizer.h"
 #include "hgi/slam/place/place_recognizer.h"
 #include "hgi/slam/system.h"
 #include "hgi/util/error.h"
@@ -34,6 +36,7 @@ struct RunOptions {
   std::string out = "slam_output";
   bool sequential = false;
   bool live = false;
+  std::string vocabulary;
   long max_frames = -1;
 };
 
@@ -60,7 +63,14 @@ void Run(const RunOptions& o) {
     throw InputError(o.path, "no calibration found with the sequence; give one with --settings");
   const slam::SlamSettings settings = LoadSettings(o, *source);
 
-  slam::System system(camera->camera, settings, slam::SystemOptions{o.sequential, o.live});
+  std::unique_ptr<slam::PlaceRecognizer> place;
+  if (!o.vocabulary.empty()) {
+    auto vocabulary = std::make_shared<const bow::OrbVocabulary>(
+        bow::LoadVocabulary<bow::BinaryDescriptor256>(o.vocabulary));
+    place = std::make_unique<slam::BowPlaceRecognizer>(vocabulary, settings.bow, settings.matcher);
+  }
+  slam::System system(camera->camera, settings, slam::SystemOptions{o.sequential, o.live},
+                      std::move(place));
   spdlog::info("{}: {} frames, {} ({}), place recognition: {}, {}", o.path, source->size(),
                camera->camera.describe(), camera->origin, system.place().name(),
                o.sequential ? "sequential" : "local mapping in its own thread");
@@ -143,6 +153,9 @@ void RegisterRunCommand(CLI::App& app) {
                   "Loop closing: none (orb, geometric, salient, hgi come later)")
       ->capture_default_str();
   cmd->add_option("--out", opts->out, "Output folder")->capture_default_str();
+  cmd->add_option("--vocabulary", opts->vocabulary,
+                  "ORB vocabulary (ours or DBoW2 text, e.g. ORBvoc.txt) for relocalisation and "
+                  "reference-keyframe matching; without it an exhaustive stand-in is used");
   cmd->add_flag("--sequential", opts->sequential,
                 "Run every stage in lockstep in one thread (reproducible)");
   cmd->add_flag("--live", opts->live,

@@ -13,6 +13,7 @@ SlamSettings SlamSettings::FromSettings(const io::Settings& s) {
   o.pose = PoseOptimizerSettings::FromSettings(s);
   o.bundle_adjustment = BundleAdjustmentSettings::FromSettings(s);
   o.place = DescriptorPlaceSettings::FromSettings(s);
+  o.bow = BowPlaceSettings::FromSettings(s);
   o.fps = io::FpsFromSettings(s).value_or(0.0);
   return o;
 }

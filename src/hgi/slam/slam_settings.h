@@ -9,6 +9,7 @@
 #include "hgi/slam/mapping/mapping_settings.h"
 #include "hgi/slam/match/matcher_settings.h"
 #include "hgi/slam/optimize/optimizer_settings.h"
+#include "hgi/slam/place/bow_place_recognizer.h"
 #include "hgi/slam/place/descriptor_place_recognizer.h"
 #include "hgi/slam/track/tracking_settings.h"
 
@@ -24,6 +25,7 @@ struct SlamSettings {
   PoseOptimizerSettings pose;
   BundleAdjustmentSettings bundle_adjustment;
   DescriptorPlaceSettings place;
+  BowPlaceSettings bow;
   double fps = 0;  ///< Camera.fps; 0 = unknown
 
   static SlamSettings FromSettings(const io::Settings& s);
