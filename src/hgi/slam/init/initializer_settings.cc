@@ -13,6 +13,8 @@ InitializerSettings InitializerSettings::FromSettings(const io::Settings& s) {
   o.min_parallax_deg =
       static_cast<float>(s.getDouble("Initializer.minParallax", o.min_parallax_deg));
   o.min_triangulated = s.getInt("Initializer.minTriangulated", o.min_triangulated);
+  o.ransac_seed = static_cast<std::uint32_t>(
+      s.getInt("Initializer.ransacSeed", static_cast<int>(o.ransac_seed)));
   return o;
 }
 

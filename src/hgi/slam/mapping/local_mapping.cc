@@ -213,7 +213,8 @@ void LocalMapping::createNewMapPoints(const std::shared_ptr<KeyFrame>& keyframe)
     if (median_depth <= 0 || baseline / median_depth < settings_.min_baseline_depth_ratio) continue;
 
     const auto pairs =
-        matcher.searchForTriangulation(*keyframe, *other, FundamentalBetween(*keyframe, *other));
+        matcher.searchForTriangulation(*keyframe, *other, FundamentalBetween(*keyframe, *other),
+                                       place_.triangulationGroups(*keyframe, *other));
     const geometry::SE3 T2 = other->pose();
     const Eigen::Matrix3d R2 = T2.rotationMatrix();
     const Eigen::Matrix<double, 3, 4> P2 = ProjectionMatrix(T2);

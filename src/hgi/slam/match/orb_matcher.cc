@@ -249,7 +249,8 @@ int OrbMatcher::searchExhaustive(const Frame& f1, const Frame& f2,
 }
 
 std::vector<std::pair<std::size_t, std::size_t>> OrbMatcher::searchForTriangulation(
-    const KeyFrame& kf1, const KeyFrame& kf2, const Eigen::Matrix3d& F12) const {
+    const KeyFrame& kf1, const KeyFrame& kf2, const Eigen::Matrix3d& F12,
+    const std::vector<FeatureGroup>& groups) const {
   const CameraGeometry& camera = *kf2.camera;
   // Epipole: camera 1's centre seen from camera 2.
   const Eigen::Vector3d c1_in_2 = kf2.pose() * kf1.cameraCenter();
@@ -258,48 +259,53 @@ std::vector<std::pair<std::size_t, std::size_t>> OrbMatcher::searchForTriangulat
 
   const auto points1 = kf1.mapPoints();
   const auto points2 = kf2.mapPoints();
-  std::vector<std::size_t> free2;
-  for (std::size_t i = 0; i < points2.size(); ++i)
-    if (!points2[i]) free2.push_back(i);
+  std::vector<FeatureGroup> all;
+  if (groups.empty()) {
+    all.emplace_back();
+    for (std::size_t i = 0; i < points1.size(); ++i)
+      all[0].first.push_back(static_cast<std::uint32_t>(i));
+    for (std::size_t i = 0; i < points2.size(); ++i)
+      all[0].second.push_back(static_cast<std::uint32_t>(i));
+  }
   std::vector<bool> taken2(kf2.size(), false);
   std::vector<int> match_of1(kf1.size(), -1);
   RotationHistogram histogram(settings_.histogram_bins, settings_.secondary_peak_ratio);
 
-  for (std::size_t i1 = 0; i1 < kf1.size(); ++i1) {
-    if (points1[i1]) continue;
-    const cv::KeyPoint& k1 = kf1.keypoints[i1];
-    // Epipolar line in image 2: l = F12^T x1.
-    const double a = k1.pt.x * F12(0, 0) + k1.pt.y * F12(1, 0) + F12(2, 0);
-    const double b = k1.pt.x * F12(0, 1) + k1.pt.y * F12(1, 1) + F12(2, 1);
-    const double c = k1.pt.x * F12(0, 2) + k1.pt.y * F12(1, 2) + F12(2, 2);
-    const double norm2 = a * a + b * b;
-    if (norm2 <= 0) continue;
-    BestTwo best;
-    for (std::size_t i2 : free2) {
-      if (taken2[i2]) continue;
-      const cv::KeyPoint& k2 = kf2.keypoints[i2];
-      const double num = a * k2.pt.x + b * k2.pt.y + c;
-      const double level_sigma2 = camera.level_sigma2[static_cast<std::size_t>(k2.octave)];
-      if (num * num / norm2 >= settings_.epipolar_chi2 * level_sigma2) continue;
-      if (epipole_in_front) {
-        const double ex = epipole.x() - k2.pt.x, ey = epipole.y() - k2.pt.y;
-        if (ex * ex + ey * ey < settings_.epipole_min_distance2 *
-                                    camera.scale_factors[static_cast<std::size_t>(k2.octave)])
-          continue;
+  for (const FeatureGroup& group : groups.empty() ? all : groups) {
+    for (std::uint32_t i1 : group.first) {
+      if (points1[i1] || match_of1[i1] >= 0) continue;
+      const cv::KeyPoint& k1 = kf1.keypoints[i1];
+      // Epipolar line in image 2: l = F12^T x1.
+      const double a = k1.pt.x * F12(0, 0) + k1.pt.y * F12(1, 0) + F12(2, 0);
+      const double b = k1.pt.x * F12(0, 1) + k1.pt.y * F12(1, 1) + F12(2, 1);
+      const double c = k1.pt.x * F12(0, 2) + k1.pt.y * F12(1, 2) + F12(2, 2);
+      const double norm2 = a * a + b * b;
+      if (norm2 <= 0) continue;
+      BestTwo best;
+      for (std::uint32_t i2 : group.second) {
+        if (points2[i2] || taken2[i2]) continue;
+        const cv::KeyPoint& k2 = kf2.keypoints[i2];
+        const double num = a * k2.pt.x + b * k2.pt.y + c;
+        const double level_sigma2 = camera.level_sigma2[static_cast<std::size_t>(k2.octave)];
+        if (num * num / norm2 >= settings_.epipolar_chi2 * level_sigma2) continue;
+        if (epipole_in_front) {
+          const double ex = epipole.x() - k2.pt.x, ey = epipole.y() - k2.pt.y;
+          if (ex * ex + ey * ey < settings_.epipole_min_distance2 *
+                                      camera.scale_factors[static_cast<std::size_t>(k2.octave)])
+            continue;
+        }
+        best.offer(feature::HammingDistance(kf1.descriptor(i1), kf2.descriptor(i2)),
+                   static_cast<int>(i2), 0);
       }
-      best.offer(feature::HammingDistance(kf1.descriptor(i1), kf2.descriptor(i2)),
-                 static_cast<int>(i2), 0);
+      if (best.best > settings_.th_low) continue;
+      // A ratio below 1 asks for a distinctive best match along the band.
+      if (nn_ratio_ < 1.0f && best.second != INT_MAX &&
+          static_cast<float>(best.best) >= nn_ratio_ * static_cast<float>(best.second))
+        continue;
+      taken2[static_cast<std::size_t>(best.best_index)] = true;
+      match_of1[i1] = best.best_index;
+      histogram.add(i1, k1.angle, kf2.keypoints[static_cast<std::size_t>(best.best_index)].angle);
     }
-    if (best.best > settings_.th_low) continue;
-    // A ratio below 1 asks for a distinctive best match along the band.
-    if (nn_ratio_ < 1.0f && best.second != INT_MAX &&
-        static_cast<float>(best.best) >= nn_ratio_ * static_cast<float>(best.second))
-      continue;
-    const int best_index = best.best_index;
-    if (best_index < 0) continue;
-    taken2[static_cast<std::size_t>(best_index)] = true;
-    match_of1[i1] = best_index;
-    histogram.add(i1, k1.angle, kf2.keypoints[static_cast<std::size_t>(best_index)].angle);
   }
   if (check_orientation_)
     for (std::size_t i1 : histogram.inconsistentMatches()) match_of1[i1] = -1;

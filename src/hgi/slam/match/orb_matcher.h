@@ -2,6 +2,7 @@
 // ORB matching as ORB-SLAM2 does it: window searches around predicted positions (by the grid),
 // best-to-second-best ratio and descriptor thresholds, optional rotation consistency check.
 
+#include <cstdint>
 #include <memory>
 #include <unordered_set>
 #include <utility>
@@ -18,6 +19,11 @@ class Frame;
 class KeyFrame;
 class Map;
 class MapPoint;
+
+/// Keypoints of two images that may match each other (those under one vocabulary node).
+struct FeatureGroup {
+  std::vector<std::uint32_t> first, second;
+};
 
 /// A local-map point predicted inside the current frame (ORB-SLAM's mTrackProj*).
 struct ProjectedPoint {
@@ -54,9 +60,11 @@ class OrbMatcher {
   /// against every keypoint of f2 (ratio test, TH_LOW, one match per keypoint of f2).
   int searchExhaustive(const Frame& f1, const Frame& f2, std::vector<int>* matches12) const;
   /// Matches between the unmatched keypoints of two keyframes that satisfy the epipolar
-  /// constraint x1^T F12 x2 = 0 (for triangulation).
+  /// constraint x1^T F12 x2 = 0 (for triangulation), compared within each of `groups` (all
+  /// keypoints with all when empty).
   std::vector<std::pair<std::size_t, std::size_t>> searchForTriangulation(
-      const KeyFrame& kf1, const KeyFrame& kf2, const Eigen::Matrix3d& F12) const;
+      const KeyFrame& kf1, const KeyFrame& kf2, const Eigen::Matrix3d& F12,
+      const std::vector<FeatureGroup>& groups = {}) const;
   /// Projects points into a keyframe and merges each with the point already matched there
   /// (the one with more observations survives) or adds the observation. Returns fusions.
   int fuse(const std::shared_ptr<KeyFrame>& keyframe,

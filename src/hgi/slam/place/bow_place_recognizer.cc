@@ -198,4 +198,27 @@ int BowPlaceRecognizer::matchKeyFrame(const KeyFrame& keyframe, Frame& frame, fl
   return matches;
 }
 
+std::vector<FeatureGroup> BowPlaceRecognizer::triangulationGroups(const KeyFrame& first,
+                                                                  const KeyFrame& second) const {
+  const BowDescription* a = AsBow(first.place());
+  const BowDescription* b = AsBow(second.place());
+  if (!a || !b) return {};
+  std::vector<FeatureGroup> groups;
+  auto i = a->features.begin(), j = b->features.begin();
+  while (i != a->features.end() && j != b->features.end()) {
+    if (i->node < j->node) {
+      ++i;
+    } else if (j->node < i->node) {
+      ++j;
+    } else {
+      groups.push_back({i->features, j->features});
+      ++i;
+      ++j;
+    }
+  }
+  // No shared node would read as "compare everything": keep one empty group instead.
+  if (groups.empty()) groups.emplace_back();
+  return groups;
+}
+
 }  // namespace hgi::slam

@@ -48,6 +48,8 @@ class BowPlaceRecognizer : public PlaceRecognizer {
       const Frame& frame) const override;
   int matchKeyFrame(const KeyFrame& keyframe, Frame& frame, float nn_ratio,
                     bool check_orientation) const override;
+  std::vector<FeatureGroup> triangulationGroups(const KeyFrame& first,
+                                                const KeyFrame& second) const override;
 
  private:
   std::shared_ptr<const BowDescription> compute(const cv::Mat& descriptors) const;

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "hgi/slam/match/orb_matcher.h"
+
 namespace hgi::slam {
 
 class Frame;
@@ -34,6 +36,13 @@ class PlaceRecognizer {
   /// matched features and returns how many.
   virtual int matchKeyFrame(const KeyFrame& keyframe, Frame& frame, float nn_ratio,
                             bool check_orientation) const = 0;
+  /// Groups of keypoints of two keyframes worth comparing when searching points to
+  /// triangulate (with a vocabulary: those under the same node); empty compares all.
+  virtual std::vector<FeatureGroup> triangulationGroups(const KeyFrame& first,
+                                                        const KeyFrame& second) const {
+    (void)first, (void)second;
+    return {};
+  }
 };
 
 }  // namespace hgi::slam
