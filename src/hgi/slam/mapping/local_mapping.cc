@@ -44,6 +44,10 @@ LocalMapping::~LocalMapping() { stopThread(); }
 
 void LocalMapping::startThread() {
   if (thread_.joinable()) return;
+  {
+    std::lock_guard lock(progress_mutex_);
+    thread_running_ = true;
+  }
   thread_ = std::thread([this] { run(); });
 }
 
@@ -51,6 +55,11 @@ void LocalMapping::stopThread() {
   if (!thread_.joinable()) return;
   queue_.close();
   thread_.join();
+  {
+    std::lock_guard lock(progress_mutex_);
+    thread_running_ = false;
+  }
+  progress_cv_.notify_all();
 }
 
 bool LocalMapping::insertKeyFrame(const std::shared_ptr<KeyFrame>& keyframe) {
@@ -73,7 +82,8 @@ bool LocalMapping::acceptsKeyFrames() const {
 
 void LocalMapping::waitUntilIdle() {
   std::unique_lock lock(progress_mutex_);
-  progress_cv_.wait(lock, [&] { return finished_ == inserted_; });
+  // Without a running thread nobody else will process the queue: the caller does (sequential).
+  progress_cv_.wait(lock, [&] { return finished_ == inserted_ || !thread_running_; });
 }
 
 void LocalMapping::markFinished() {

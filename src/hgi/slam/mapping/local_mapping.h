@@ -83,6 +83,7 @@ class LocalMapping {
   mutable std::mutex progress_mutex_;
   std::condition_variable progress_cv_;
   std::uint64_t inserted_ = 0, finished_ = 0;  ///< keyframes handed in and processed
+  bool thread_running_ = false;
   std::atomic<bool> abort_ba_{false};
   std::list<std::shared_ptr<MapPoint>> recent_points_;  ///< mapping thread only
 
