@@ -10,6 +10,8 @@ void RegisterInfoCommand(CLI::App& app);
 void RegisterEvalCommand(CLI::App& app);
 void RegisterSimCommand(CLI::App& app);
 void RegisterDemoCommand(CLI::App& app);
+void RegisterFeaturesCommand(CLI::App& app);
+void RegisterRunCommand(CLI::App& app);
 void RegisterVocabCommand(CLI::App& app);
 
 }  // namespace hgi::apps
