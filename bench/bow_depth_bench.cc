@@ -1,102 +1,101 @@
-// Choosing the vocabulary depth L (k = 10) per descriptor type by retrieval quality
-// (docs/BENCHMARKS.md, "Bag of words"). For each type: train on kTrainingScenes synthetic
-// scenes, store kPlaces other scenes, query with a revisit of each (homography, brightness
-// change, noise; second argument 0: the mild RevisitChange defaults, 1: RevisitChange::Hard)
-// and report
-//   top1:   fraction of revisits whose true place ranks first,
-//   margin: mean of (true place score - best other score) / true place score,
+// Choosing the vocabulary depth L (k = 10) per descriptor type by place recognition on the
+// rendered city (docs/BENCHMARKS.md, "Bag of words"; setup in src/hgi/bow/rendered_places.h).
+// For each type and L: train on every 3rd frame of the three renders the default
+// vocabularies are trained on (about 800 frames), store every 10th frame of the first lap of
+// a two-lap loop through another world and query with the second lap 3 frames (2.4 m) past
+// each; the second argument moves the camera that many metres to the right on the second lap.
+// Counters:
+//   top1:   share of queries whose best place lies within 6 m (chance: `chance`),
+//   margin: mean of (best true score - best false score) / best true score,
 //   words:  words in the trained vocabulary.
-// Descriptors come from the training extractors (stand_in_features.h): cv::ORB, SIFT bytes for
-// salient, two-scale SIFT for superpoint. Time is training plus queries.
-// Run: build/bench/bow_depth_bench --benchmark_counters_tabular=true
+// SuperPoint runs when $HGI_MODELS holds superpoint_v1.onnx. Time is training plus queries.
+// Run: HGI_MODELS=../shared/models build/bench/bow_depth_bench --benchmark_counters_tabular=true
 
 #include <benchmark/benchmark.h>
 
+#include <cstdlib>
+#include <filesystem>
 #include <map>
+#include <memory>
 
-#include "hgi/bow/bow_test_util.h"
-#include "hgi/bow/database.h"
-#include "hgi/bow/stand_in_features.h"
+#include "hgi/bow/rendered_places.h"
 #include "hgi/bow/training.h"
 
 namespace hgi::bow {
 namespace {
 
-constexpr int kPlaces = 100;
-constexpr int kTrainingScenes = 300;
-constexpr int kFeatures = 1000;
-constexpr std::uint64_t kTrainingSeedBase = 100000;  // training scenes differ from the places
-constexpr std::uint64_t kRevisitSeedBase = 50000;
+constexpr int kFeatures = 1000;  // the HGI paper's keypoints per frame
+constexpr int kTrainingStep = 3;
+constexpr double kTrueRadiusM = 6.0;
 
-struct Descriptors {
-  std::vector<cv::Mat> training, places, revisits;
-};
-
-const Descriptors& Extracted(DescriptorType type, bool hard) {
-  static std::map<std::pair<DescriptorType, bool>, Descriptors> cache;
-  const auto key = std::make_pair(type, hard);
-  auto it = cache.find(key);
+const testing::RenderedPlaces& Places(int lateral_offset_m) {
+  static std::map<int, testing::RenderedPlaces> cache;
+  auto it = cache.find(lateral_offset_m);
   if (it != cache.end()) return it->second;
-  const RevisitChange change = hard ? RevisitChange::Hard() : RevisitChange();
-  Descriptors d;
-  for (int i = 0; i < kTrainingScenes; ++i)
-    d.training.push_back(ExtractTrainingDescriptors(
-        type, testing::TexturedScene(kTrainingSeedBase + std::uint64_t(i)), kFeatures));
-  for (int p = 0; p < kPlaces; ++p) {
-    const cv::Mat scene = testing::TexturedScene(std::uint64_t(p));
-    d.places.push_back(ExtractTrainingDescriptors(type, scene, kFeatures));
-    d.revisits.push_back(ExtractTrainingDescriptors(
-        type, SyntheticRevisit(scene, kRevisitSeedBase + std::uint64_t(p), change), kFeatures));
+  testing::RenderedPlacesOptions o;
+  o.training_step = kTrainingStep;
+  o.lateral_offset = lateral_offset_m;
+  return cache.emplace(lateral_offset_m, testing::RenderPlaces(o)).first->second;
+}
+
+std::string SuperPointModel() {
+  const char* dir = std::getenv("HGI_MODELS");
+  if (!dir) return "";
+  const auto path = std::filesystem::path(dir) / "superpoint_v1.onnx";
+  return std::filesystem::exists(path) ? path.string() : "";
+}
+
+// Descriptors per (type, offset), extracted once.
+const testing::PlaceDescriptors* Descriptors(DescriptorType type, int lateral_offset_m) {
+  static std::map<std::pair<DescriptorType, int>, testing::PlaceDescriptors> cache;
+  const auto key = std::make_pair(type, lateral_offset_m);
+  auto it = cache.find(key);
+  if (it != cache.end()) return &it->second;
+  feature::ModelOptions models;
+  feature::HgiFeatureSettings hgi;
+  hgi.saliency_backend = feature::SaliencyBackend::kSpectralResidual;  // the model-free default
+  if (type == DescriptorType::kFloat256) {
+    models.superpoint_model = SuperPointModel();
+    if (models.superpoint_model.empty()) return nullptr;
   }
-  return cache.emplace(key, std::move(d)).first->second;
+  TrainingExtractor extractor(type, kFeatures, models, hgi);
+  return &cache.emplace(key, testing::ExtractPlaces(Places(lateral_offset_m), extractor))
+              .first->second;
 }
 
 template <class Traits>
 void BM_RetrievalByDepth(benchmark::State& state) {
-  const Descriptors& d = Extracted(Traits::kType, state.range(1) != 0);
+  const int offset = static_cast<int>(state.range(1));
+  const testing::PlaceDescriptors* d = Descriptors(Traits::kType, offset);
+  if (!d) {
+    state.SkipWithError("no SuperPoint model (set HGI_MODELS)");
+    return;
+  }
   TrainingSettings settings = DefaultTrainingSettings(Traits::kType);
-  settings.branching = 10;
   settings.depth = static_cast<int>(state.range(0));
-  double top1 = 0, margin = 0, words = 0;
+  testing::RetrievalScore score;
+  double words = 0;
   for (auto _ : state) {
-    const Vocabulary<Traits> v = TrainVocabulary<Traits>(d.training, settings);
-    Database db(v.scoring());
-    for (const cv::Mat& p : d.places) db.add(v.transform(p));
-    int first = 0;
-    double margins = 0;
-    for (int p = 0; p < kPlaces; ++p) {
-      const auto results = db.query(v.transform(d.revisits[std::size_t(p)]), kPlaces);
-      double true_score = 0, best_other = 0;
-      for (const QueryResult& r : results) {
-        if (r.entry == EntryId(p))
-          true_score = r.score;
-        else
-          best_other = std::max(best_other, r.score);
-      }
-      first += !results.empty() && results[0].entry == EntryId(p) ? 1 : 0;
-      margins += true_score > 0 ? (true_score - best_other) / true_score : -1.0;
-    }
-    top1 = double(first) / kPlaces;
-    margin = margins / kPlaces;
+    const Vocabulary<Traits> v = TrainVocabulary<Traits>(d->training, settings);
+    score = testing::ScoreRetrieval(v, *d, Places(offset), kTrueRadiusM);
     words = double(v.numWords());
   }
-  state.counters["top1"] = top1;
-  state.counters["margin"] = margin;
+  state.counters["top1"] = score.top1;
+  state.counters["chance"] = score.chance;
+  state.counters["margin"] = score.margin;
   state.counters["words"] = words;
 }
 
-BENCHMARK_TEMPLATE(BM_RetrievalByDepth, BinaryDescriptor256)
-    ->ArgsProduct({{3, 4, 5, 6}, {0, 1}})
-    ->Iterations(1)
-    ->Unit(benchmark::kSecond);
-BENCHMARK_TEMPLATE(BM_RetrievalByDepth, ByteDescriptor128)
-    ->ArgsProduct({{3, 4, 5, 6}, {0, 1}})
-    ->Iterations(1)
-    ->Unit(benchmark::kSecond);
-BENCHMARK_TEMPLATE(BM_RetrievalByDepth, FloatDescriptor256)
-    ->ArgsProduct({{3, 4, 5, 6}, {0, 1}})
-    ->Iterations(1)
-    ->Unit(benchmark::kSecond);
+#define HGI_DEPTH_BENCHMARK(Traits)               \
+  BENCHMARK_TEMPLATE(BM_RetrievalByDepth, Traits) \
+      ->ArgsProduct({{3, 4, 5, 6}, {0, 2}})       \
+      ->Iterations(1)                             \
+      ->Unit(benchmark::kSecond)
+HGI_DEPTH_BENCHMARK(BinaryDescriptor256);
+HGI_DEPTH_BENCHMARK(ByteDescriptor128);
+HGI_DEPTH_BENCHMARK(FloatDescriptor128);
+HGI_DEPTH_BENCHMARK(FloatDescriptor256);
+#undef HGI_DEPTH_BENCHMARK
 
 }  // namespace
 }  // namespace hgi::bow

@@ -1,32 +1,37 @@
 #!/usr/bin/env bash
-# Trains the default bag-of-words vocabularies from images the project makes itself, so the
-# demo and the tests need no downloaded file. Usage:
-#   bash scripts/train_vocabularies.sh [OUT_DIR] [--with-stand-ins]
-# OUT_DIR defaults to build/vocabularies. SCENES (default 1000) sets how many synthetic scenes
-# are generated; their seeds (1,000,000 on) differ from those tests and evaluations use.
-#
-# orb.hgivoc is trained with cv::ORB (ORB-SLAM2 settings), k 10, L 6. The SuperPoint and
-# salient extractors are not wired in yet; --with-stand-ins also trains superpoint.hgivoc and
-# salient.hgivoc from their OpenCV stand-ins (see src/hgi/bow/stand_in_features.h), which are
-# only good for trying the pipeline out. Better vocabularies come from real images of the kind
-# you will run on: see docs/VOCABULARIES.md.
+# Trains the default bag-of-words vocabularies from sequences the project renders itself
+# (`hgi_slam sim`), so the demo and the tests need no downloaded file. Usage:
+#   bash scripts/train_vocabularies.sh [OUT_DIR]        (default: build/vocabularies)
+# The training renders drive the figure-eight and out-and-back shapes through worlds of seeds
+# 1001-1003: other trajectories and other cities than the ones evaluated on (the KITTI
+# trajectories, the demo's loop with seed 7, the tests' loop with seed 1).
+# Writes orb.hgivoc, salient.hgivoc, sift.hgivoc and, when $HGI_MODELS holds the SuperPoint
+# model, superpoint.hgivoc. MAX_IMAGES (default 1500) caps the frames each vocabulary uses.
+# Vocabularies trained on real images of the kind you run on are better: docs/VOCABULARIES.md.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-out=build/vocabularies
-stand_ins=0
-for arg in "$@"; do
-  case "$arg" in
-    --with-stand-ins) stand_ins=1 ;;
-    *) out="$arg" ;;
-  esac
-done
-scenes=${SCENES:-1000}
+out=${1:-build/vocabularies}
+max_images=${MAX_IMAGES:-1500}
 hgi=./build/src/hgi_slam
 [ -x "$hgi" ] || bash scripts/build.sh
-mkdir -p "$out"
-"$hgi" vocab train --type orb --synthetic "$scenes" --out "$out/orb.hgivoc"
-if [ "$stand_ins" = 1 ]; then
-  "$hgi" vocab train --type salient --synthetic "$scenes" --out "$out/salient.hgivoc"
-  "$hgi" vocab train --type superpoint --synthetic "$scenes" --out "$out/superpoint.hgivoc"
+renders="$out/renders"
+mkdir -p "$renders"
+inputs=()
+for spec in "eight 1001" "reverse 1002" "eight 1003"; do
+  read -r shape seed <<<"$spec"
+  dir="$renders/$shape-$seed"
+  [ -d "$dir/sequences/00/image_0" ] || "$hgi" sim --shape "$shape" --laps 1 --seed "$seed" --out "$dir"
+  inputs+=("$dir/sequences/00")
+done
+train() {  # type, output name
+  "$hgi" vocab train --type "$1" "${inputs[@]}" --max-images "$max_images" --out "$out/$2"
+}
+train orb orb.hgivoc
+train salient salient.hgivoc
+train sift sift.hgivoc
+if [ -f "${HGI_MODELS:-/nonexistent}/superpoint_v1.onnx" ]; then
+  train superpoint superpoint.hgivoc
+else
+  echo "no SuperPoint model in \$HGI_MODELS: superpoint.hgivoc not trained (sift.hgivoc serves the SIFT fallback)"
 fi
 for v in "$out"/*.hgivoc; do "$hgi" vocab info "$v" | sed -n '1p;3,6p'; done

@@ -14,6 +14,7 @@
 #include "hgi/bow/training.h"
 #include "hgi/bow/training_set.h"
 #include "hgi/bow/vocabulary_io.h"
+#include "hgi/feature/hgi_features.h"
 #include "hgi/util/error.h"
 #include "hgi/util/progress.h"
 
@@ -65,7 +66,7 @@ struct TrainOptions {
   int branching = 0;  // 0: the type's default
   int depth = 0;
   std::size_t max_images = 0;
-  int features_per_image = bow::TrainingSetOptions{}.features_per_image;
+  int features_per_image = 0;  // 0: the type's default
   std::size_t max_descriptors = 0;
   std::string weighting = "tf-idf";
   std::string scoring = "l1";
@@ -74,6 +75,7 @@ struct TrainOptions {
   int threads = 0;
   std::string format = "auto";
   std::size_t synthetic = 0;
+  feature::ModelOptions models;
 };
 
 template <class Traits>
@@ -108,6 +110,7 @@ void RunTrain(const TrainOptions& o) {
   set_options.max_descriptors = o.max_descriptors;
   set_options.seed = o.seed;
   set_options.synthetic_scenes = o.synthetic;
+  set_options.models = o.models;
   if (o.inputs.empty() && o.synthetic == 0)
     throw InputError("", "vocab train needs input images or descriptor files, or --synthetic N");
   const auto start = Clock::now();
@@ -132,6 +135,8 @@ void RunTrain(const TrainOptions& o) {
         return Train<bow::FloatDescriptor256>(set, settings);
       case bow::DescriptorType::kUint8x128:
         return Train<bow::ByteDescriptor128>(set, settings);
+      case bow::DescriptorType::kFloat128:
+        return Train<bow::FloatDescriptor128>(set, settings);
     }
     throw std::invalid_argument("unknown type");
   });
@@ -208,7 +213,10 @@ void RegisterVocabCommand(CLI::App& app) {
   auto train = std::make_shared<TrainOptions>();
   CLI::App* t =
       vocab->add_subcommand("train", "Train a vocabulary tree (hierarchical k-means++, tf-idf)");
-  t->add_option("--type", train->type, "Descriptor type: orb, superpoint or salient")->required();
+  t->add_option("--type", train->type,
+                "Descriptor type: orb, superpoint, salient, or sift (the geometric features' "
+                "fallback without a SuperPoint model)")
+      ->required();
   t->add_option(
       "inputs", train->inputs,
       "Images, sequence folders (KITTI, EuRoC, TUM, image folder), videos, or descriptor files "
@@ -217,17 +225,21 @@ void RegisterVocabCommand(CLI::App& app) {
                 "Also train on this many generated textured scenes (no data needed)");
   t->add_option("--out", train->out, "Output vocabulary (.txt: DBoW2 text; otherwise binary)")
       ->required();
-  t->add_option("-k,--branching", train->branching,
-                "Branching factor (default 10)");
+  t->add_option("-k,--branching", train->branching, "Branching factor (default 10)");
   t->add_option("-L,--depth", train->depth,
-                "Depth levels (default: orb 6, salient 6, superpoint 5)");
+                "Depth levels (default: orb 6, salient 6, superpoint 5, sift 5)");
   t->add_option("--max-images", train->max_images,
                 "Use at most this many images, evenly spaced (0: all)");
-  t->add_option("--features-per-image", train->features_per_image, "Descriptors per image at most")
-      ->capture_default_str();
+  t->add_option("--features-per-image", train->features_per_image,
+                "Descriptors per image at most (default: orb 2000, others 1000)");
   t->add_option(
       "--max-descriptors", train->max_descriptors,
-      "Descriptor budget; images are subsampled to fit (0: orb 4M, superpoint 500k, salient 1M)");
+      "Descriptor budget; images are subsampled to fit (default: orb 4M, superpoint 500k, "
+      "salient and sift 1M)");
+  t->add_option("--models", train->models.models_dir,
+                "Folder with the SuperPoint and saliency models (default: $HGI_MODELS)");
+  t->add_option("--superpoint", train->models.superpoint_model, "SuperPoint ONNX file");
+  t->add_option("--saliency", train->models.saliency_model, "Saliency ONNX file");
   t->add_option("--weighting", train->weighting, "tf-idf, tf, idf or binary")
       ->capture_default_str();
   t->add_option("--scoring", train->scoring, "l1, l2 or cosine")->capture_default_str();

@@ -1,7 +1,6 @@
 #pragma once
 // Test helpers for the bow module (header only, so the library does not carry them): synthetic
-// scenes and revisits, random vocabularies and descriptors, and descriptor sets with known
-// clusters.
+// scenes, random vocabularies and descriptors, and descriptor sets with known clusters.
 
 #include <algorithm>
 #include <cmath>
@@ -19,9 +18,6 @@ namespace hgi::bow::testing {
 
 inline cv::Mat TexturedScene(std::uint64_t seed, cv::Size size = {640, 480}) {
   return SyntheticScene(seed, size);
-}
-inline cv::Mat Revisit(const cv::Mat& scene, std::uint64_t seed) {
-  return SyntheticRevisit(scene, seed);
 }
 
 /// `clusters` random centres and `per_cluster` members each, perturbed by `noise` (bits flipped

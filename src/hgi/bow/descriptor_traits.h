@@ -1,9 +1,8 @@
 #pragma once
 // Descriptor traits: what the vocabulary tree needs to know about a descriptor type (its
 // element type and length, its distance, whether that distance is already squared, and how to
-// average a cluster). One traits class per
-// descriptor family the project uses; descriptors travel as cv::Mat rows of kCvType, kLength
-// columns, as OpenCV and our extractors return them.
+// average a cluster). One traits class per descriptor family the project uses; descriptors
+// travel as cv::Mat rows of kCvType, kLength columns, as OpenCV and our extractors return them.
 
 #include <algorithm>
 #include <array>
@@ -20,11 +19,15 @@ enum class DescriptorType : std::uint32_t {
   kBinary256 = 1,  ///< ORB (rBRIEF), 32 bytes, Hamming
   kFloat256 = 2,   ///< SuperPoint, 256 floats, L2
   kUint8x128 = 3,  ///< salient (SIFT-like), 128 bytes, L2 on the values
+  kFloat128 = 4,   ///< SIFT, the geometric features' model-free fallback, 128 floats, L2
 };
+inline constexpr DescriptorType kDescriptorTypes[] = {
+    DescriptorType::kBinary256, DescriptorType::kFloat256, DescriptorType::kUint8x128,
+    DescriptorType::kFloat128};
 
-/// The name used on the command line and in files: orb, superpoint, salient.
+/// The name used on the command line and in files: orb, superpoint, salient, sift.
 std::string ToString(DescriptorType type);
-/// Parses orb | superpoint | salient; throws std::invalid_argument otherwise.
+/// Parses orb | superpoint | salient | sift; throws std::invalid_argument otherwise.
 DescriptorType ParseDescriptorType(const std::string& name);
 
 /// 256-bit binary descriptors (ORB): Hamming distance, majority-bit centroid (as DBoW2's FORB).
@@ -90,13 +93,14 @@ struct BinaryDescriptor256 {
   }
 };
 
-/// 256-d float descriptors (SuperPoint): squared L2 distance, arithmetic-mean centroid.
-struct FloatDescriptor256 {
+/// N-d float descriptors: squared L2 distance, arithmetic-mean centroid.
+template <int N, DescriptorType T>
+struct FloatDescriptorL2 {
   using Value = float;
   using Distance = float;
-  static constexpr int kLength = 256;
+  static constexpr int kLength = N;
   static constexpr int kCvType = CV_32F;
-  static constexpr DescriptorType kType = DescriptorType::kFloat256;
+  static constexpr DescriptorType kType = T;
   static constexpr bool kDistanceIsSquared = true;
 
   static Distance distance(const Value* a, const Value* b) {
@@ -121,6 +125,11 @@ struct FloatDescriptor256 {
       out[i] = count ? static_cast<float>(sum[i] / double(count)) : 0.f;
   }
 };
+
+/// SuperPoint descriptors.
+using FloatDescriptor256 = FloatDescriptorL2<256, DescriptorType::kFloat256>;
+/// SIFT descriptors, which the geometric features use when no SuperPoint model is found.
+using FloatDescriptor128 = FloatDescriptorL2<128, DescriptorType::kFloat128>;
 
 /// 128-d uint8 descriptors (the salient SIFT-like descriptor): squared L2 distance on the byte
 /// values, rounded-mean centroid.
@@ -150,7 +159,10 @@ struct ByteDescriptor128 {
   }
 };
 
-/// Bytes one descriptor of `type` occupies.
+/// Values per descriptor (32, 256, 128, 128), whether they are floats, and the bytes one
+/// descriptor of `type` occupies.
+int DescriptorLength(DescriptorType type);
+bool IsFloatDescriptor(DescriptorType type);
 std::size_t DescriptorBytes(DescriptorType type);
 
 }  // namespace hgi::bow

@@ -61,7 +61,8 @@ TEST(DescriptorTraits, TypeNamesRoundTrip) {
   for (DescriptorType t :
        {DescriptorType::kBinary256, DescriptorType::kFloat256, DescriptorType::kUint8x128})
     EXPECT_EQ(ParseDescriptorType(ToString(t)), t);
-  EXPECT_THROW(ParseDescriptorType("sift"), std::invalid_argument);
+  EXPECT_THROW(ParseDescriptorType("surf"), std::invalid_argument);
+  EXPECT_EQ(DescriptorBytes(DescriptorType::kFloat128), 512u);
   EXPECT_EQ(DescriptorBytes(DescriptorType::kFloat256), 1024u);
 }
 

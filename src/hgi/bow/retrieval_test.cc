@@ -1,69 +1,70 @@
-// Place recognition end to end: train a vocabulary on some synthetic scenes, store other
-// scenes in a database, and query with revisits of those scenes (the same place under a small
-// homography, brightness change and noise). The true place must come first far more often
-// than chance. Uses generated images until the rendered city (`hgi_slam sim`) is available.
+// Place recognition end to end on the rendered city: train a vocabulary on frames of one
+// trajectory and world, store the first lap of a loop through another world, and query with
+// its second lap (other parked cars, exposure and noise, 2.4 m past a stored frame). The true
+// place must come first far more often than chance (about 1 in 20 here).
 
 #include <gtest/gtest.h>
 
-#include "hgi/bow/bow_test_util.h"
-#include "hgi/bow/database.h"
-#include "hgi/bow/stand_in_features.h"
+#include "hgi/bow/rendered_places.h"
 #include "hgi/bow/training.h"
+#include "test_data.h"
 
 namespace hgi::bow {
 namespace {
 
-constexpr int kPlaces = 20;
-constexpr std::uint64_t kTrainingSeedBase = 1000;  // training scenes differ from the places
-constexpr std::uint64_t kRevisitSeedBase = 500;
+// A true place lies within this distance of the query: the two stored frames around it.
+constexpr double kTrueRadiusM = 6.0;
+// SuperPoint runs at this width in the test (multiple of 8), a third of the default's pixels.
+constexpr int kSuperPointTestWidth = 320;
+
+const testing::RenderedPlaces& Places() {
+  static const testing::RenderedPlaces places = [] {
+    testing::RenderedPlacesOptions o;
+    o.training.resize(1);  // the first training render, every 20th frame: 40 frames
+    o.training_step = 20;
+    return testing::RenderPlaces(o);
+  }();
+  return places;
+}
 
 template <class Traits>
-void ExpectRevisitsFoundFirst(cv::Size size, int features, int training_scenes, int depth) {
-  const DescriptorType type = Traits::kType;
-  std::vector<cv::Mat> training;
-  for (int i = 0; i < training_scenes; ++i)
-    training.push_back(ExtractTrainingDescriptors(
-        type, testing::TexturedScene(kTrainingSeedBase + std::uint64_t(i), size), features));
-  TrainingSettings settings = DefaultTrainingSettings(type);
-  settings.depth = depth;
-  const Vocabulary<Traits> v = TrainVocabulary<Traits>(training, settings);
-
-  Database db(v.scoring());
-  std::vector<cv::Mat> scenes;
-  for (int p = 0; p < kPlaces; ++p) {
-    scenes.push_back(testing::TexturedScene(std::uint64_t(p), size));
-    db.add(v.transform(ExtractTrainingDescriptors(type, scenes.back(), features)));
-  }
-  int first = 0;
-  double true_score = 0, best_other = 0;
-  for (int p = 0; p < kPlaces; ++p) {
-    const cv::Mat revisit =
-        testing::Revisit(scenes[std::size_t(p)], kRevisitSeedBase + std::uint64_t(p));
-    const auto results =
-        db.query(v.transform(ExtractTrainingDescriptors(type, revisit, features)), 2);
-    ASSERT_EQ(results.size(), 2u);
-    if (results[0].entry == EntryId(p)) {
-      ++first;
-      true_score += results[0].score;
-      best_other += results[1].score;
-    }
-  }
-  // Chance would put the true place first once in kPlaces queries.
-  EXPECT_GE(first, kPlaces * 9 / 10) << ToString(type) << ": " << first << " of " << kPlaces;
-  ::testing::Test::RecordProperty(ToString(type) + "_first", first);
-  // The true place stands out from the best of the others (scores of places sharing nothing but
-  // the synthetic texture statistics).
-  EXPECT_GT(true_score, 1.2 * best_other);
+void ExpectRevisitsFoundFirst(TrainingExtractor& extractor, int depth, double min_top1) {
+  const testing::PlaceDescriptors d = testing::ExtractPlaces(Places(), extractor);
+  TrainingSettings settings = DefaultTrainingSettings(Traits::kType);
+  settings.depth = depth;  // a small training set: fewer levels
+  const Vocabulary<Traits> v = TrainVocabulary<Traits>(d.training, settings);
+  const testing::RetrievalScore s = testing::ScoreRetrieval(v, d, Places(), kTrueRadiusM);
+  ::testing::Test::RecordProperty(ToString(Traits::kType) + "_top1", std::to_string(s.top1));
+  EXPECT_GE(s.top1, min_top1) << extractor.name() << ": chance " << s.chance;
+  EXPECT_GT(s.top1, 10 * s.chance);
+  EXPECT_GT(s.margin, 0.0);
 }
 
-TEST(Retrieval, OrbRevisitsRankTheTruePlaceFirst) {
-  ExpectRevisitsFoundFirst<BinaryDescriptor256>({640, 480}, 1000, 20, 4);
+TEST(Retrieval, OrbRevisitsOfTheRenderedCityRankTheTruePlaceFirst) {
+  TrainingExtractor orb(DescriptorType::kBinary256, 1000);
+  ExpectRevisitsFoundFirst<BinaryDescriptor256>(orb, 4, 0.8);
 }
-TEST(Retrieval, SalientStandInRevisitsRankTheTruePlaceFirst) {
-  ExpectRevisitsFoundFirst<ByteDescriptor128>({320, 240}, 500, 10, 3);
+
+TEST(Retrieval, SalientRevisitsOfTheRenderedCityRankTheTruePlaceFirst) {
+  feature::HgiFeatureSettings spectral;  // model-free saliency, whatever $HGI_MODELS holds
+  spectral.saliency_backend = feature::SaliencyBackend::kSpectralResidual;
+  TrainingExtractor salient(DescriptorType::kUint8x128, 1000, {}, spectral);
+  ExpectRevisitsFoundFirst<ByteDescriptor128>(salient, 4, 0.6);
 }
-TEST(Retrieval, SuperPointStandInRevisitsRankTheTruePlaceFirst) {
-  ExpectRevisitsFoundFirst<FloatDescriptor256>({320, 240}, 300, 8, 3);
+
+TEST(Retrieval, SiftRevisitsOfTheRenderedCityRankTheTruePlaceFirst) {
+  TrainingExtractor sift(DescriptorType::kFloat128, 1000);
+  ExpectRevisitsFoundFirst<FloatDescriptor128>(sift, 4, 0.8);
+}
+
+TEST(Retrieval, SuperPointRevisitsOfTheRenderedCityRankTheTruePlaceFirst) {
+  HGI_REQUIRE_MODEL(model, "superpoint_v1.onnx");
+  feature::ModelOptions models;
+  models.superpoint_model = model;
+  feature::HgiFeatureSettings narrow;  // a smaller working width keeps the test short
+  narrow.superpoint.width = kSuperPointTestWidth;
+  TrainingExtractor superpoint(DescriptorType::kFloat256, 500, models, narrow);
+  ExpectRevisitsFoundFirst<FloatDescriptor256>(superpoint, 4, 0.8);
 }
 
 }  // namespace

@@ -48,41 +48,4 @@ cv::Mat SyntheticScene(std::uint64_t seed, cv::Size size) {
   return img;
 }
 
-RevisitChange RevisitChange::Hard() {
-  RevisitChange c;
-  c.max_rotation_deg = 12.0;
-  c.max_scale = 1.2;
-  c.max_shift_px = 60.0;
-  c.max_perspective = 1e-4;
-  c.max_gain_change = 0.3;
-  c.max_offset = 30.0;
-  c.noise_sigma = 8.0;
-  c.blur_sigma = 1.0;
-  return c;
-}
-
-cv::Mat SyntheticRevisit(const cv::Mat& scene, std::uint64_t seed, const RevisitChange& change) {
-  cv::RNG rng(seed);
-  const double angle = rng.uniform(-change.max_rotation_deg, change.max_rotation_deg);
-  const double scale = rng.uniform(1.0 / change.max_scale, change.max_scale);
-  const cv::Point2f centre(scene.cols / 2.f, scene.rows / 2.f);
-  cv::Mat h = cv::Mat::eye(3, 3, CV_64F);
-  cv::getRotationMatrix2D(centre, angle, scale).copyTo(h.rowRange(0, 2));
-  h.at<double>(0, 2) += rng.uniform(-change.max_shift_px, change.max_shift_px);
-  h.at<double>(1, 2) += rng.uniform(-change.max_shift_px, change.max_shift_px);
-  h.at<double>(2, 0) = rng.uniform(-change.max_perspective, change.max_perspective);
-  h.at<double>(2, 1) = rng.uniform(-change.max_perspective, change.max_perspective);
-  cv::Mat warped;
-  cv::warpPerspective(scene, warped, h, scene.size(), cv::INTER_LINEAR, cv::BORDER_REFLECT);
-  if (change.blur_sigma > 0) cv::GaussianBlur(warped, warped, cv::Size(0, 0), change.blur_sigma);
-  cv::Mat noise(scene.size(), CV_16S);
-  rng.fill(noise, cv::RNG::NORMAL, 0, change.noise_sigma);
-  cv::Mat out;
-  const double gain = rng.uniform(1.0 - change.max_gain_change, 1.0 + change.max_gain_change);
-  warped.convertTo(out, CV_16S, gain, rng.uniform(-change.max_offset, change.max_offset));
-  out += noise;
-  out.convertTo(out, CV_8U);
-  return out;
-}
-
 }  // namespace hgi::bow

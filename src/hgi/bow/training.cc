@@ -21,6 +21,7 @@ TrainingSettings DefaultTrainingSettings(DescriptorType type) {
       s.depth = 6;
       break;
     case DescriptorType::kFloat256:  // measured: L 6 gains little and costs 1 KB a node
+    case DescriptorType::kFloat128:  // as SuperPoint: floats cost 4 bytes a value
       s.depth = 5;
       break;
   }
@@ -226,6 +227,7 @@ Vocabulary<Traits> TrainVocabulary(const std::vector<cv::Mat>& images,
 HGI_BOW_INSTANTIATE_TRAINING(BinaryDescriptor256)
 HGI_BOW_INSTANTIATE_TRAINING(FloatDescriptor256)
 HGI_BOW_INSTANTIATE_TRAINING(ByteDescriptor128)
+HGI_BOW_INSTANTIATE_TRAINING(FloatDescriptor128)
 #undef HGI_BOW_INSTANTIATE_TRAINING
 
 }  // namespace hgi::bow

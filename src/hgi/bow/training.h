@@ -30,8 +30,8 @@ struct TrainingSettings {
   int threads = 0;  ///< 0: all hardware threads
 };
 
-/// The defaults per descriptor type: ORB as ORB-SLAM2 (k 10, L 6); salient (k 10, L 6) and
-/// SuperPoint (k 10, L 5) chosen by measurement (docs/BENCHMARKS.md, "Bag of words").
+/// The defaults per descriptor type: ORB as ORB-SLAM2 (k 10, L 6); salient (k 10, L 6),
+/// SuperPoint and SIFT (k 10, L 5) chosen by measurement (docs/BENCHMARKS.md, "Bag of words").
 TrainingSettings DefaultTrainingSettings(DescriptorType type);
 
 /// Throws std::invalid_argument for k < 2, L < 1 or negative iterations (TrainVocabulary

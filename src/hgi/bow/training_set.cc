@@ -9,8 +9,8 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "hgi/bow/descriptor_files.h"
-#include "hgi/bow/stand_in_features.h"
 #include "hgi/bow/synthetic_scenes.h"
+#include "hgi/bow/training_features.h"
 #include "hgi/io/frame_source.h"
 #include "hgi/util/error.h"
 
@@ -26,6 +26,8 @@ std::size_t DefaultMaxDescriptors(DescriptorType type) {
       return 500'000;  // 512 MB of 1-KB descriptors
     case DescriptorType::kUint8x128:
       return 1'000'000;  // 128 MB of 128-byte descriptors
+    case DescriptorType::kFloat128:
+      return 1'000'000;  // 512 MB of 512-byte descriptors
   }
   return 0;
 }
@@ -82,18 +84,19 @@ std::vector<Item> ExpandInputs(const std::vector<std::string>& inputs) {
   return items;
 }
 
-cv::Mat LoadDescriptors(const Item& item, const TrainingSetOptions& o) {
+// The extractor is made on first use, so descriptor files alone need no model.
+cv::Mat LoadDescriptors(const Item& item, const TrainingSetOptions& o, int features,
+                        std::unique_ptr<TrainingExtractor>& extractor) {
   if (item.kind == Item::Kind::kDescriptorFile) {
     cv::Mat d = ReadDescriptorFile(item.path);
-    const std::size_t expected = DescriptorBytes(o.type);
-    if (!d.empty() && (d.channels() != 1 || d.cols * int(d.elemSize()) != int(expected) ||
-                       (o.type == DescriptorType::kFloat256) != (d.depth() == CV_32F)))
-      throw InputError(
-          item.path,
-          "holds " + std::to_string(d.cols) + " columns of " + cv::typeToString(d.type()) + "; a " +
-              ToString(o.type) + " vocabulary needs " +
-              (o.type == DescriptorType::kFloat256 ? "256 float32"
-                                                   : std::to_string(expected) + " uint8"));
+    const bool floats = IsFloatDescriptor(o.type);
+    if (!d.empty() &&
+        (d.type() != (floats ? CV_32FC1 : CV_8UC1) || d.cols != DescriptorLength(o.type)))
+      throw InputError(item.path, "holds " + std::to_string(d.cols) + " columns of " +
+                                      cv::typeToString(d.type()) + "; a " + ToString(o.type) +
+                                      " vocabulary needs " +
+                                      std::to_string(DescriptorLength(o.type)) +
+                                      (floats ? " float32" : " uint8"));
     return d;
   }
   cv::Mat gray;
@@ -105,7 +108,8 @@ cv::Mat LoadDescriptors(const Item& item, const TrainingSetOptions& o) {
     gray = cv::imread(item.path, cv::IMREAD_GRAYSCALE);
     if (gray.empty()) throw InputError(item.path, "cannot decode image");
   }
-  return ExtractTrainingDescriptors(o.type, gray, o.features_per_image);
+  if (!extractor) extractor = std::make_unique<TrainingExtractor>(o.type, features, o.models);
+  return extractor->extract(gray);
 }
 
 // Keeps `keep` random rows (in their original order).
@@ -125,8 +129,9 @@ cv::Mat SubsampleRows(const cv::Mat& d, std::size_t keep, std::mt19937_64& rng) 
 
 TrainingSet CollectTrainingSet(const std::vector<std::string>& inputs,
                                const TrainingSetOptions& options, const CollectProgress& progress) {
-  if (options.features_per_image <= 0)
-    throw InputError("", "--features-per-image must be positive");
+  if (options.features_per_image < 0) throw InputError("", "--features-per-image must be positive");
+  const int features = options.features_per_image > 0 ? options.features_per_image
+                                                      : DefaultFeaturesPerImage(options.type);
   std::vector<Item> items = ExpandInputs(inputs);
   for (std::size_t i = 0; i < options.synthetic_scenes; ++i)
     items.push_back(
@@ -142,28 +147,29 @@ TrainingSet CollectTrainingSet(const std::vector<std::string>& inputs,
   }
   const std::size_t budget =
       options.max_descriptors ? options.max_descriptors : DefaultMaxDescriptors(options.type);
-  const std::size_t per_image_cap = static_cast<std::size_t>(options.features_per_image);
+  const std::size_t per_image_cap = static_cast<std::size_t>(features);
   const std::size_t quota =
       std::max<std::size_t>(1, std::min(per_image_cap, budget / items.size()));
 
   std::mt19937_64 rng(options.seed);
+  std::unique_ptr<TrainingExtractor> extractor;
   bool any_images = false, any_files = false;
   for (std::size_t i = 0; i < items.size(); ++i) {
     if (items[i].kind == Item::Kind::kDescriptorFile)
       any_files = true;
     else
       any_images = true;
-    cv::Mat d = LoadDescriptors(items[i], options);
+    cv::Mat d = LoadDescriptors(items[i], options, features, extractor);
     set.descriptors_extracted += static_cast<std::size_t>(d.rows);
     d = SubsampleRows(d, quota, rng);
     set.descriptors_kept += static_cast<std::size_t>(d.rows);
     set.images.push_back(d);
     if (progress) progress(i + 1, items.size());
   }
-  set.source = any_images && any_files
-                   ? TrainingExtractorName(options.type) + " and descriptor files"
-               : any_images ? TrainingExtractorName(options.type)
-                            : "descriptor files";
+  const std::string extractor_name = extractor ? extractor->name() : "";
+  set.source = any_images && any_files ? extractor_name + " and descriptor files"
+               : any_images            ? extractor_name
+                                       : "descriptor files";
   if (options.synthetic_scenes > 0)
     set.source += ", with " + std::to_string(options.synthetic_scenes) + " synthetic scenes";
   return set;

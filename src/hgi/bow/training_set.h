@@ -3,7 +3,7 @@
 // sequence folders or videos (any layout io::OpenFrameSource reads), folders of descriptor
 // files, or descriptor files (descriptor_files.h), plus optionally generated synthetic scenes
 // (synthetic_scenes.h). Images go through the training extractor
-// of the type (stand_in_features.h); descriptor files are used as they are.
+// of the type (training_features.h); descriptor files are used as they are.
 //
 // Memory stays bounded: at most max_images images (evenly spaced over all inputs), at most
 // features_per_image descriptors each, and when that could exceed max_descriptors, each image
@@ -17,22 +17,24 @@
 #include <opencv2/core.hpp>
 
 #include "hgi/bow/descriptor_traits.h"
+#include "hgi/feature/hgi_features.h"
 
 namespace hgi::bow {
 
 /// Default descriptor budget per type (orb 4M = 128 MB, superpoint 500k = 512 MB, salient
-/// 1M = 128 MB): what k-means on a 2-core machine clusters in minutes (docs/BENCHMARKS.md,
-/// "Bag of words").
+/// 1M = 128 MB, sift 1M = 512 MB): what k-means on a 2-core machine clusters in minutes
+/// (docs/BENCHMARKS.md, "Bag of words").
 std::size_t DefaultMaxDescriptors(DescriptorType type);
 
 struct TrainingSetOptions {
   DescriptorType type = DescriptorType::kBinary256;
   std::size_t max_images = 0;       ///< 0: every image found
-  int features_per_image = 2000;    ///< ORB-SLAM2's KITTI ORBextractor.nFeatures
+  int features_per_image = 0;       ///< 0: DefaultFeaturesPerImage(type)
   std::size_t max_descriptors = 0;  ///< 0: DefaultMaxDescriptors(type)
   std::uint64_t seed = 1;           ///< for the descriptor subsampling
   /// Synthetic scenes added to the inputs, seeds kSyntheticTrainingSeed onwards.
   std::size_t synthetic_scenes = 0;
+  feature::ModelOptions models;  ///< where the SuperPoint and saliency models are
 };
 
 struct TrainingSet {

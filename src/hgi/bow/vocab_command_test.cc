@@ -47,7 +47,7 @@ TEST(VocabCommand, TrainsInspectsAndConvertsAnOrbVocabulary) {
   EXPECT_TRUE(Has(out, "k, L:        5, 3")) << out;
   EXPECT_TRUE(Has(out, "weighting:   tf-idf")) << out;
   EXPECT_TRUE(Has(out, "scoring:     l1")) << out;
-  EXPECT_TRUE(Has(out, "cv::ORB")) << out;
+  EXPECT_TRUE(Has(out, "ORB extractor")) << out;
   EXPECT_TRUE(std::filesystem::exists(dir.file("info.json")));
 
   ASSERT_EQ(RunHgiSlam("vocab convert " + voc + " " + txt, &out), 0) << out;
@@ -86,10 +86,10 @@ TEST(VocabCommand, TrainsFromDescriptorFiles) {
 TEST(VocabCommand, BadInputGivesOneLineErrorsAndExitCode2) {
   TempDir dir;
   std::string out;
-  EXPECT_EQ(RunHgiSlam("vocab train --type sift " + dir.path().string() + " --out " + dir.file("v"),
+  EXPECT_EQ(RunHgiSlam("vocab train --type surf " + dir.path().string() + " --out " + dir.file("v"),
                        &out),
             2);
-  EXPECT_TRUE(Has(out, "unknown descriptor type 'sift'")) << out;
+  EXPECT_TRUE(Has(out, "unknown descriptor type 'surf'")) << out;
   EXPECT_EQ(
       RunHgiSlam("vocab train --type orb " + dir.file("missing") + " --out " + dir.file("v"), &out),
       2);

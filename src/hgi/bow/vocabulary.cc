@@ -135,5 +135,6 @@ bool Vocabulary<Traits>::operator==(const Vocabulary& o) const {
 template class Vocabulary<BinaryDescriptor256>;
 template class Vocabulary<FloatDescriptor256>;
 template class Vocabulary<ByteDescriptor128>;
+template class Vocabulary<FloatDescriptor128>;
 
 }  // namespace hgi::bow

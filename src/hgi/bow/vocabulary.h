@@ -9,7 +9,7 @@
 // Node 0 is the root; every other node's parent has a smaller id (true of DBoW2 files too).
 // Word ids number the leaves in node order, as DBoW2 numbers them.
 //
-// Defined for the three traits in descriptor_traits.h (explicitly instantiated in the .cc).
+// Defined for the four traits in descriptor_traits.h (explicitly instantiated in the .cc).
 
 #include <cstdint>
 #include <string>
@@ -134,9 +134,11 @@ class Vocabulary {
 using OrbVocabulary = Vocabulary<BinaryDescriptor256>;
 using SuperPointVocabulary = Vocabulary<FloatDescriptor256>;
 using SalientVocabulary = Vocabulary<ByteDescriptor128>;
+using SiftVocabulary = Vocabulary<FloatDescriptor128>;
 
 extern template class Vocabulary<BinaryDescriptor256>;
 extern template class Vocabulary<FloatDescriptor256>;
 extern template class Vocabulary<ByteDescriptor128>;
+extern template class Vocabulary<FloatDescriptor128>;
 
 }  // namespace hgi::bow

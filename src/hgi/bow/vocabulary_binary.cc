@@ -73,7 +73,7 @@ BinaryHeader BinaryHeader::Decode(const std::string& bytes, std::uint64_t file_s
                                " is newer than this build reads (" +
                                std::to_string(kBinaryVersion) + "); update hgi-slam");
   const std::uint32_t type = get32(12);
-  if (type < 1 || type > 3)
+  if (type < 1 || type > static_cast<std::uint32_t>(DescriptorType::kFloat128))
     throw InputError(path, "corrupt: unknown descriptor type code " + std::to_string(type));
   h.type = static_cast<DescriptorType>(type);
   h.descriptor_bytes = get32(16);
@@ -195,6 +195,7 @@ Vocabulary<Traits> LoadBinaryVocabulary(const std::string& path) {
 HGI_BOW_INSTANTIATE_BINARY(BinaryDescriptor256)
 HGI_BOW_INSTANTIATE_BINARY(FloatDescriptor256)
 HGI_BOW_INSTANTIATE_BINARY(ByteDescriptor128)
+HGI_BOW_INSTANTIATE_BINARY(FloatDescriptor128)
 #undef HGI_BOW_INSTANTIATE_BINARY
 
 }  // namespace hgi::bow

@@ -20,6 +20,27 @@ VocabularyFormat FormatForPath(const std::string& path) {
   return text ? VocabularyFormat::kDbow2Text : VocabularyFormat::kBinary;
 }
 
+namespace {
+
+// Whether the descriptor values of a node line (after parent and leaf flag, before the
+// weight) hold anything but digits.
+bool DescriptorValuesLookFloat(const std::string& line) {
+  std::size_t token = 0;
+  bool in_token = false;
+  const std::size_t last = line.find_last_not_of(" \t\r");
+  const std::size_t weight_start = line.find_last_of(" \t", last);
+  for (std::size_t i = 0; i < weight_start && i < line.size(); ++i) {
+    const char c = line[i];
+    const bool space = c == ' ' || c == '\t';
+    if (!space && !in_token) ++token;
+    in_token = !space;
+    if (!space && token > 2 && (c < '0' || c > '9')) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
 VocabularyFileKind PeekVocabularyFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "cannot open vocabulary file");
@@ -49,17 +70,17 @@ VocabularyFileKind PeekVocabularyFile(const std::string& path) {
          TextCursor(second.data(), second.data() + second.size()).atEnd()) {
   }
   const std::size_t values = TextCursor(second.data(), second.data() + second.size()).countTokens();
-  for (DescriptorType t :
-       {DescriptorType::kBinary256, DescriptorType::kFloat256, DescriptorType::kUint8x128}) {
-    const std::size_t length = t == DescriptorType::kBinary256  ? BinaryDescriptor256::kLength
-                               : t == DescriptorType::kFloat256 ? FloatDescriptor256::kLength
-                                                                : ByteDescriptor128::kLength;
-    if (values == length + 3) return {VocabularyFormat::kDbow2Text, t};
-  }
   if (values == 0) throw InputError(path, "truncated: no nodes after the header line");
-  throw InputError(
-      path, "line 2: " + std::to_string(values) +
-                " numbers, which fits no known descriptor (orb 35, salient 131, superpoint 259)");
+  // 128 values are salient bytes or SIFT floats: floats are the ones with a non-digit.
+  const bool floats = DescriptorValuesLookFloat(second);
+  for (DescriptorType t : kDescriptorTypes)
+    if (values == std::size_t(DescriptorLength(t)) + 3 &&
+        (values != 131 || floats == IsFloatDescriptor(t)))
+      return {VocabularyFormat::kDbow2Text, t};
+  throw InputError(path,
+                   "line 2: " + std::to_string(values) +
+                       " numbers, which fits no known descriptor (orb 35, salient and sift 131, "
+                       "superpoint 259)");
 }
 
 template <class Traits>
@@ -91,6 +112,8 @@ AnyVocabulary LoadAnyVocabulary(const std::string& path) {
       return LoadVocabulary<FloatDescriptor256>(path);
     case DescriptorType::kUint8x128:
       return LoadVocabulary<ByteDescriptor128>(path);
+    case DescriptorType::kFloat128:
+      return LoadVocabulary<FloatDescriptor128>(path);
   }
   throw InputError(path, "unknown descriptor type");
 }
@@ -111,6 +134,7 @@ DescriptorType TypeOf(const AnyVocabulary& vocabulary) {
 HGI_BOW_INSTANTIATE_IO(BinaryDescriptor256)
 HGI_BOW_INSTANTIATE_IO(FloatDescriptor256)
 HGI_BOW_INSTANTIATE_IO(ByteDescriptor128)
+HGI_BOW_INSTANTIATE_IO(FloatDescriptor128)
 #undef HGI_BOW_INSTANTIATE_IO
 
 }  // namespace hgi::bow

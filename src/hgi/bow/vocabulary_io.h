@@ -4,8 +4,8 @@
 // Binary (ours, little-endian; loads a 1M-word vocabulary in tens of milliseconds):
 //   offset  0  char[8] magic "HGIVOCAB"
 //           8  u32 format version (1)
-//          12  u32 descriptor type (1 orb, 2 superpoint, 3 salient)
-//          16  u32 bytes per descriptor (32, 1024, 128)
+//          12  u32 descriptor type (1 orb, 2 superpoint, 3 salient, 4 sift)
+//          16  u32 bytes per descriptor (32, 1024, 128, 512)
 //          20  u32 branching k          24  u32 depth L
 //          28  u32 weighting (0 tf-idf, 1 tf, 2 idf, 3 binary)
 //          32  u32 scoring (0 l1, 1 l2, 100 cosine)
@@ -21,8 +21,9 @@
 // DBoW2 text (ORB-SLAM2's ORBvoc.txt, TemplatedVocabulary::saveToTextFile): a first line
 // "k L scoring weighting", then one line per node except the root, in node order:
 // "parent_id is_leaf v_1 ... v_D weight" (orb descriptors as 32 byte values 0-255). Leaves are
-// numbered as words in line order. The same layout with 128 byte values or 256 floats holds
-// salient and superpoint vocabularies. Import accepts DBoW2 scoring codes 0 (L1) and 1 (L2).
+// numbered as words in line order. The same layout with 128 byte values, 256 floats or 128
+// floats holds salient, superpoint and sift vocabularies (floats are told from bytes by their
+// decimal points). Import accepts DBoW2 scoring codes 0 (L1) and 1 (L2).
 //
 // Every load error is an InputError naming the file and the problem (truncated, corrupt,
 // wrong descriptor type, newer version, malformed line N).
@@ -66,7 +67,8 @@ template <class Traits>
 Vocabulary<Traits> ImportDbow2Text(const std::string& path);
 
 /// A vocabulary of any descriptor type, for tools that learn the type from the file.
-using AnyVocabulary = std::variant<OrbVocabulary, SuperPointVocabulary, SalientVocabulary>;
+using AnyVocabulary =
+    std::variant<OrbVocabulary, SuperPointVocabulary, SalientVocabulary, SiftVocabulary>;
 AnyVocabulary LoadAnyVocabulary(const std::string& path);
 void SaveAnyVocabulary(const AnyVocabulary& vocabulary, const std::string& path,
                        VocabularyFormat format);

@@ -56,6 +56,7 @@ TEST(VocabularyIo, RoundTripsAreExactForEveryDescriptorType) {
       RandomVocabulary<FloatDescriptor256>(4, 3, 2, true, Scoring::kL2, Weighting::kIdf), dir);
   ExpectRoundTrips(
       RandomVocabulary<ByteDescriptor128>(6, 2, 3, false, Scoring::kL1, Weighting::kBinary), dir);
+  ExpectRoundTrips(RandomVocabulary<FloatDescriptor128>(5, 2, 4, true), dir);
   // Cosine is ours: binary only.
   const auto cosine = RandomVocabulary<ByteDescriptor128>(3, 2, 3, false, Scoring::kCosine);
   SaveVocabulary(cosine, dir.file("c.hgivoc"), VocabularyFormat::kBinary);
@@ -155,6 +156,11 @@ TEST(VocabularyIo, RefusesAVocabularyOfAnotherDescriptorType) {
             std::string::npos);
   EXPECT_EQ(TypeOf(LoadAnyVocabulary(dir.file("sal.txt"))), DescriptorType::kUint8x128);
   EXPECT_EQ(TypeOf(LoadAnyVocabulary(dir.file("sp.hgivoc"))), DescriptorType::kFloat256);
+  // Salient and SIFT text lines have the same length; the values tell them apart.
+  SaveVocabulary(RandomVocabulary<FloatDescriptor128>(3, 2, 5), dir.file("sift.txt"),
+                 VocabularyFormat::kDbow2Text);
+  EXPECT_EQ(PeekVocabularyFile(dir.file("sift.txt")).type, DescriptorType::kFloat128);
+  EXPECT_EQ(PeekVocabularyFile(dir.file("sal.txt")).type, DescriptorType::kUint8x128);
 }
 
 TEST(VocabularyIo, RefusesMalformedTextWithTheLineNumber) {

@@ -166,6 +166,7 @@ void ExportDbow2Text(const Vocabulary<Traits>& v, const std::string& path) {
 HGI_BOW_INSTANTIATE_TEXT(BinaryDescriptor256)
 HGI_BOW_INSTANTIATE_TEXT(FloatDescriptor256)
 HGI_BOW_INSTANTIATE_TEXT(ByteDescriptor128)
+HGI_BOW_INSTANTIATE_TEXT(FloatDescriptor128)
 #undef HGI_BOW_INSTANTIATE_TEXT
 
 }  // namespace hgi::bow
