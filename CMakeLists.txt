@@ -27,6 +27,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
 
 include(cmake/HgiHelpers.cmake)
+include(cmake/HgiTorch.cmake)
 
 add_subdirectory(src)
 

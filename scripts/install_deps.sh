@@ -5,6 +5,11 @@ set -euo pipefail
 packages=(cmake ninja-build ccache g++ pkg-config libopencv-dev libopencv-contrib-dev libeigen3-dev
           libceres-dev libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev libspdlog-dev
           libfmt-dev nlohmann-json3-dev)
+# libtorch for the int8 SuperPoint backend (optional in the build; measured: 51 MB download,
+# 376 MB installed, under a minute). HGI_TORCH=0 skips it; HGI_TORCH_TOOLS=1 adds what
+# tools/export_superpoint_torch.py needs to write the TorchScript files.
+if [ "${HGI_TORCH:-1}" != "0" ]; then packages+=(libtorch-dev); fi
+if [ "${HGI_TORCH_TOOLS:-0}" = "1" ]; then packages+=(python3-torch python3-onnx python3-opencv); fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

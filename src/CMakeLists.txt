@@ -10,6 +10,7 @@ target_link_libraries(hgi PUBLIC ${OpenCV_LIBS} Eigen3::Eigen Ceres::ceres spdlo
                                  nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_definitions(hgi PUBLIC HGI_VERSION="${PROJECT_VERSION}")
 hgi_set_warnings(hgi)
+hgi_enable_torch(hgi ${CMAKE_CURRENT_SOURCE_DIR}/hgi/feature/superpoint_torch.cc)
 hgi_apply_sanitizers(hgi)
 
 file(GLOB HGI_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cc)

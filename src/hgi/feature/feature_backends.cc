@@ -1,10 +1,15 @@
 // Backend choice for the HGI features: the learned model when it was asked for or found, the
 // model-free fallback (SIFT, spectral residual) with a warning otherwise.
 
+#include <cstdlib>
+#include <filesystem>
+#include <optional>
+
 #include <spdlog/spdlog.h>
 
 #include "hgi/feature/hgi_features.h"
 #include "hgi/feature/model_discovery.h"
+#include "hgi/feature/superpoint_torch.h"
 #include "hgi/util/error.h"
 
 namespace hgi::feature {
@@ -41,6 +46,61 @@ std::string Describe(const std::string& name, const ModelLocation& where) {
   return name + " (" + where.path + ", from " + where.origin + ")";
 }
 
+// The TorchScript file for the torch engines: HGI.SuperPoint.torchModel (required), else the
+// models folder given by --models or HGI.modelsDir, else $HGI_TORCH_MODELS, else $HGI_MODELS.
+ModelLocation LocateTorchModel(const char* file, const HgiFeatureSettings& settings,
+                               const ModelOptions& models) {
+  const ModelSearch search = SearchFor("", "", settings.superpoint.torch_model,
+                                       "HGI.SuperPoint.torchModel", settings, models);
+  const char* env = std::getenv(kTorchModelsEnvironmentVariable);
+  if (search.explicit_file.empty() && search.models_dir.empty() && env && *env &&
+      std::filesystem::is_directory(env)) {
+    ModelSearch torch_dir;
+    torch_dir.models_dir = env;
+    torch_dir.models_dir_from = std::string("$") + kTorchModelsEnvironmentVariable;
+    if (ModelLocation where = LocateModel(file, torch_dir); !where.path.empty()) return where;
+  }
+  return LocateModel(file, search);
+}
+
+// SuperPoint on libtorch when the engine asks for it and it can run; otherwise nothing, with
+// the reason in `why_not`. A TorchScript file named directly that does not load is an error.
+std::optional<ChosenBackend<GeometricExtractor>> TryTorchSuperPoint(
+    const HgiFeatureSettings& settings, const ModelOptions& models, std::string* why_not) {
+  const SuperPointEngine engine = settings.superpoint.engine;
+  if (engine == SuperPointEngine::kDnn) return std::nullopt;
+  // auto: an ONNX file named directly (--superpoint, HGI.SuperPoint.model) asks for dnn.
+  if (engine == SuperPointEngine::kAuto && settings.superpoint.torch_model.empty() &&
+      (!models.superpoint_model.empty() || !settings.superpoint_model.empty()))
+    return std::nullopt;
+  const bool int8 = engine != SuperPointEngine::kTorch;
+  const char* file = int8 ? kSuperPointTorchInt8File : kSuperPointTorchFloatFile;
+  if (std::string why = TorchSuperPointUnavailable(int8); !why.empty()) {
+    *why_not = why;
+    return std::nullopt;
+  }
+  const ModelLocation where = LocateTorchModel(file, settings, models);
+  if (where.path.empty()) {
+    *why_not = std::string("no ") + file + " found (HGI.SuperPoint.torchModel, $" +
+               kTorchModelsEnvironmentVariable +
+               " or the models folder; tools/export_superpoint_torch.py writes it)";
+    return std::nullopt;
+  }
+  try {
+    auto extractor =
+        std::make_unique<SuperPointTorchExtractor>(where.path, int8, settings.superpoint);
+    const std::string name = extractor->name() + ", " +
+                             std::to_string(settings.superpoint.threads) + " thread(s)";
+    return ChosenBackend<GeometricExtractor>{std::move(extractor), Describe(name, where)};
+  } catch (const InputError& e) {
+    if (where.required) throw;
+    *why_not = e.what();
+  } catch (const BackendUnavailable& e) {
+    *why_not = e.what();
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 ChosenBackend<GeometricExtractor> CreateGeometricExtractor(const HgiFeatureSettings& settings,
@@ -48,6 +108,23 @@ ChosenBackend<GeometricExtractor> CreateGeometricExtractor(const HgiFeatureSetti
   const int max_keypoints = settings.superpoint.postprocess.max_keypoints;
   if (settings.geometric_backend == GeometricBackend::kSift)
     return {std::make_unique<SiftExtractor>(max_keypoints), "sift (HGI.SuperPoint.backend: sift)"};
+
+  std::string torch_why_not;
+  if (auto torch = TryTorchSuperPoint(settings, models, &torch_why_not)) return std::move(*torch);
+  std::string dnn_note;
+  if (!torch_why_not.empty()) {
+    const SuperPointEngine engine = settings.superpoint.engine;
+    const std::string engine_name =
+        ToString(engine == SuperPointEngine::kAuto ? SuperPointEngine::kTorchInt8 : engine);
+    dnn_note = "; " + engine_name + " unavailable: " + torch_why_not;
+    if (engine == SuperPointEngine::kAuto)
+      spdlog::info("SuperPoint: {} unavailable ({}); using OpenCV dnn float", engine_name,
+                   torch_why_not);
+    else
+      spdlog::warn("SuperPoint: HGI.SuperPoint.engine {} unavailable ({}); falling back to "
+                   "OpenCV dnn float",
+                   engine_name, torch_why_not);
+  }
 
   const ModelLocation where =
       LocateModel(kSuperPointModelFile,
@@ -68,7 +145,7 @@ ChosenBackend<GeometricExtractor> CreateGeometricExtractor(const HgiFeatureSetti
   }
   try {
     auto extractor = std::make_unique<SuperPointDnnExtractor>(where.path, settings.superpoint);
-    return {std::move(extractor), Describe("superpoint-dnn", where)};
+    return {std::move(extractor), Describe("superpoint-dnn", where) + dnn_note};
   } catch (const InputError& e) {
     if (required) throw;
     spdlog::warn("{}; geometric features fall back to SIFT", e.what());

@@ -72,6 +72,10 @@ HgiFeatureSettings HgiFeatureSettings::FromSettings(const io::Settings& s) {
       ParseGeometricBackend(origin, s.getString("HGI.SuperPoint.backend", "auto"));
   h.superpoint_model = s.getString("HGI.SuperPoint.model", h.superpoint_model);
   h.superpoint.width = s.getInt("HGI.SuperPoint.width", h.superpoint.width);
+  h.superpoint.engine = ParseSuperPointEngine(
+      origin, s.getString("HGI.SuperPoint.engine", ToString(h.superpoint.engine)));
+  h.superpoint.threads = s.getInt("HGI.SuperPoint.threads", h.superpoint.threads);
+  h.superpoint.torch_model = s.getString("HGI.SuperPoint.torchModel", h.superpoint.torch_model);
   auto& pp = h.superpoint.postprocess;
   pp.confidence_threshold = s.getDouble("HGI.SuperPoint.threshold", pp.confidence_threshold);
   pp.nms_radius = s.getInt("HGI.SuperPoint.nmsRadius", pp.nms_radius);
@@ -117,6 +121,7 @@ void HgiFeatureSettings::validate(const std::string& origin) const {
   const auto& pp = superpoint.postprocess;
   Require(superpoint.width >= 0 && superpoint.width % kSuperPointCell == 0, origin,
           "HGI.SuperPoint.width must be 0 (native) or a positive multiple of 8");
+  Require(superpoint.threads >= 1, origin, "HGI.SuperPoint.threads must be at least 1");
   Require(pp.confidence_threshold > 0 && pp.confidence_threshold < 1, origin,
           "HGI.SuperPoint.threshold must lie in (0, 1)");
   Require(pp.nms_radius >= 0 && pp.border >= 0, origin,

@@ -10,6 +10,7 @@
 
 #include "hgi/feature/hgi_features.h"
 #include "hgi/feature/model_discovery.h"
+#include "hgi/feature/superpoint_torch.h"
 #include "hgi/util/error.h"
 #include "test_data.h"
 
@@ -18,10 +19,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Sets or clears $HGI_MODELS for one test and restores it afterwards.
+// Sets or clears $HGI_MODELS for one test and restores it afterwards. $HGI_TORCH_MODELS is
+// cleared too: these tests are about the ONNX files (superpoint_torch_test.cc has the rest).
 class ScopedModelsEnv {
  public:
   explicit ScopedModelsEnv(const std::string& value) {
+    if (const char* torch = std::getenv(kTorchModelsEnvironmentVariable)) torch_old_ = torch;
+    unsetenv(kTorchModelsEnvironmentVariable);
     if (const char* old = std::getenv(kModelsEnvironmentVariable)) old_ = old;
     if (value.empty())
       unsetenv(kModelsEnvironmentVariable);
@@ -29,6 +33,7 @@ class ScopedModelsEnv {
       setenv(kModelsEnvironmentVariable, value.c_str(), 1);
   }
   ~ScopedModelsEnv() {
+    if (torch_old_) setenv(kTorchModelsEnvironmentVariable, torch_old_->c_str(), 1);
     if (old_)
       setenv(kModelsEnvironmentVariable, old_->c_str(), 1);
     else
@@ -39,6 +44,7 @@ class ScopedModelsEnv {
 
  private:
   std::optional<std::string> old_;
+  std::optional<std::string> torch_old_;
 };
 
 std::string ErrorOf(const std::function<void()>& f) {
@@ -130,6 +136,7 @@ TEST(ModelDiscovery, BrokenDiscoveredModelFallsBackButBrokenExplicitModelIsAnErr
 TEST(ModelDiscovery, SharedModelsAreFoundAndWrongShapesRejected) {
   HGI_REQUIRE_MODEL(superpoint, "superpoint_v1.onnx");
   HGI_REQUIRE_MODEL(saliency, "attention_center_saliency.onnx");
+  ScopedModelsEnv env(fs::path(superpoint).parent_path().string());
   ModelOptions models;
   models.models_dir = fs::path(superpoint).parent_path().string();
   const HgiFeatureSettings settings;

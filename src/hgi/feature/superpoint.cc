@@ -23,6 +23,28 @@ int RoundToCell(double v) {
 
 }  // namespace
 
+std::string ToString(SuperPointEngine engine) {
+  switch (engine) {
+    case SuperPointEngine::kAuto:
+      return "auto";
+    case SuperPointEngine::kDnn:
+      return "dnn";
+    case SuperPointEngine::kTorch:
+      return "torch";
+    case SuperPointEngine::kTorchInt8:
+      return "torch-int8";
+  }
+  return "unknown";
+}
+
+SuperPointEngine ParseSuperPointEngine(const std::string& origin, const std::string& name) {
+  for (SuperPointEngine e : {SuperPointEngine::kAuto, SuperPointEngine::kDnn,
+                             SuperPointEngine::kTorch, SuperPointEngine::kTorchInt8})
+    if (name == ToString(e)) return e;
+  throw InputError(origin, "HGI.SuperPoint.engine must be auto, dnn, torch or torch-int8, not '" +
+                               name + "'");
+}
+
 cv::Size SuperPointWorkingSize(cv::Size image, int width) {
   // A width that is not a multiple of 8 is rounded down (settings reject it; callers may not).
   const int requested = width > 0 ? width : image.width;
@@ -65,9 +87,10 @@ SuperPointTensors SuperPointDnnExtractor::infer(const cv::Mat& gray_working) {
   return {outputs.at(0).clone(), outputs.at(1).clone()};
 }
 
-GeometricFeatures SuperPointDnnExtractor::extract(const cv::Mat& gray, StageTimes* times) {
+GeometricFeatures ExtractSuperPoint(const cv::Mat& gray, const SuperPointSettings& settings,
+                                    const SuperPointInference& infer, StageTimes* times) {
   CV_Assert(gray.type() == CV_8U);
-  const cv::Size working = SuperPointWorkingSize(gray.size(), settings_.width);
+  const cv::Size working = SuperPointWorkingSize(gray.size(), settings.width);
   SuperPointTensors tensors;
   {
     ScopedStage stage(times, "superpoint_inference");
@@ -79,7 +102,7 @@ GeometricFeatures SuperPointDnnExtractor::extract(const cv::Mat& gray, StageTime
     tensors = infer(resized);
   }
   ScopedStage stage(times, "superpoint_postprocess");
-  GeometricFeatures features = PostprocessSuperPoint(tensors, settings_.postprocess);
+  GeometricFeatures features = PostprocessSuperPoint(tensors, settings.postprocess);
   // Pixel centres map onto pixel centres, as cv::resize samples them.
   const float sx = static_cast<float>(gray.cols) / working.width;
   const float sy = static_cast<float>(gray.rows) / working.height;
@@ -88,6 +111,11 @@ GeometricFeatures SuperPointDnnExtractor::extract(const cv::Mat& gray, StageTime
     kp.size *= sx;
   }
   return features;
+}
+
+GeometricFeatures SuperPointDnnExtractor::extract(const cv::Mat& gray, StageTimes* times) {
+  return ExtractSuperPoint(
+      gray, settings_, [this](const cv::Mat& working) { return infer(working); }, times);
 }
 
 SiftExtractor::SiftExtractor(int max_keypoints)
