@@ -2,7 +2,7 @@
 // (oneDNN), per working width and thread count, and the int8 accuracy against float.
 //
 // Timing: BM_Extract/engine/width/threads is one extraction of a KITTI-size (1241x376) frame
-// (resize + inference, then post-processing; counters give each stage in ms per frame);
+// (resize + inference, then post-processing; counters give each stage in ms per frame, wall);
 // BM_HgiTriple/engine/threads is one HGI frame end to end (three SuperPoint extractions with
 // the diversity filter, the triple merge and the salient set with the ONNX saliency model).
 // Accuracy: BM_Int8Accuracy/set/width runs float and int8 libtorch on every frame of a set
@@ -10,8 +10,10 @@
 // reports the share of float keypoints with an int8 keypoint at the same working pixel and
 // within one working pixel, and the mean cosine of the descriptors sampled at the float
 // keypoints.
-//   HGI_DATA=../shared/data HGI_MODELS=../shared/models HGI_TORCH_MODELS=build/models \
-//     taskset -c 1 build/bench/superpoint_engine_bench --benchmark_filter='/1$'
+// "Time" is wall clock, "CPU" the whole process's CPU time (every thread): on a shared machine
+// the CPU time of a run pinned to one core is the better estimate of its idle wall time.
+//   export HGI_DATA=../shared/data HGI_MODELS=../shared/models HGI_TORCH_MODELS=build/models
+//   taskset -c 1 build/bench/superpoint_engine_bench --benchmark_filter='BM_Extract/./.../1/'
 
 #include <benchmark/benchmark.h>
 
@@ -182,25 +184,19 @@ void BM_Int8Accuracy(benchmark::State& state) {
                  std::to_string(width));
 }
 
-double Median(const std::vector<double>& v) {
-  std::vector<double> s = v;
-  std::nth_element(s.begin(), s.begin() + s.size() / 2, s.end());
-  return s[s.size() / 2];
-}
-
 BENCHMARK(BM_Extract)
     ->ArgsProduct({{0, 1, 2}, {320, 416, 512, 616}, {1, 2}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
+    ->MeasureProcessCPUTime()
     ->Repetitions(5)
-    ->ComputeStatistics("med", Median)
     ->ReportAggregatesOnly(true);
 BENCHMARK(BM_HgiTriple)
     ->ArgsProduct({{0, 2}, {1, 2}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
+    ->MeasureProcessCPUTime()
     ->Repetitions(3)
-    ->ComputeStatistics("med", Median)
     ->ReportAggregatesOnly(true);
 BENCHMARK(BM_Int8Accuracy)
     ->ArgsProduct({{0, 1}, {320, 416, 512, 616}})
