@@ -1,5 +1,11 @@
 #include "hgi/feature/superpoint_torch.h"
 
+#include <strings.h>
+
+#include <cstdlib>
+
+#include <spdlog/spdlog.h>
+
 #include "hgi/util/error.h"
 
 #ifdef HGI_WITH_TORCH
@@ -64,6 +70,13 @@ SuperPointTorchExtractor::SuperPointTorchExtractor(const std::string& model_path
   // Quantised weights are repacked at load time for the engine set now.
   if (int8_) at::globalContext().setQEngine(at::QEngine::ONEDNN);
   at::set_num_threads(settings_.threads);
+  // libgomp reads the policy once, at load time, so it can only be pointed out here.
+  const char* wait_policy = std::getenv("OMP_WAIT_POLICY");
+  if (settings_.threads > 1 && (!wait_policy || strcasecmp(wait_policy, "passive") != 0))
+    spdlog::warn("HGI.SuperPoint.threads {}: libtorch's OpenMP threads spin while they wait, "
+                 "taking CPU from tracking and mapping; set OMP_WAIT_POLICY=PASSIVE (measured "
+                 "up to 10x faster on a loaded machine, docs/BENCHMARKS.md)",
+                 settings_.threads);
   try {
     module_->net = torch::jit::load(path_);
     module_->net.eval();
