@@ -76,6 +76,7 @@ struct TrainOptions {
   std::string format = "auto";
   std::size_t synthetic = 0;
   feature::ModelOptions models;
+  int width = -1;
 };
 
 template <class Traits>
@@ -111,6 +112,7 @@ void RunTrain(const TrainOptions& o) {
   set_options.seed = o.seed;
   set_options.synthetic_scenes = o.synthetic;
   set_options.models = o.models;
+  set_options.superpoint_width = o.width;
   if (o.inputs.empty() && o.synthetic == 0)
     throw InputError("", "vocab train needs input images or descriptor files, or --synthetic N");
   const auto start = Clock::now();
@@ -239,6 +241,7 @@ void RegisterVocabCommand(CLI::App& app) {
   t->add_option("--models", train->models.models_dir,
                 "Folder with the SuperPoint and saliency models (default: $HGI_MODELS)");
   t->add_option("--superpoint", train->models.superpoint_model, "SuperPoint ONNX file");
+  t->add_option("--width", train->width, "SuperPoint working width (multiple of 8; default: 512)");
   t->add_option("--saliency", train->models.saliency_model, "Saliency ONNX file");
   t->add_option("--weighting", train->weighting, "tf-idf, tf, idf or binary")
       ->capture_default_str();

@@ -13,5 +13,6 @@ void RegisterDemoCommand(CLI::App& app);
 void RegisterFeaturesCommand(CLI::App& app);
 void RegisterRunCommand(CLI::App& app);
 void RegisterVocabCommand(CLI::App& app);
+void RegisterLoopsCommand(CLI::App& app);
 
 }  // namespace hgi::apps

@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   hgi::apps::RegisterDemoCommand(app);
   hgi::apps::RegisterFeaturesCommand(app);
   hgi::apps::RegisterVocabCommand(app);
+  hgi::apps::RegisterLoopsCommand(app);
 
   try {
     app.parse(argc, argv);

@@ -108,7 +108,12 @@ cv::Mat LoadDescriptors(const Item& item, const TrainingSetOptions& o, int featu
     gray = cv::imread(item.path, cv::IMREAD_GRAYSCALE);
     if (gray.empty()) throw InputError(item.path, "cannot decode image");
   }
-  if (!extractor) extractor = std::make_unique<TrainingExtractor>(o.type, features, o.models);
+  if (!extractor) {
+    feature::HgiFeatureSettings hgi;
+    if (o.superpoint_width >= 0) hgi.superpoint.width = o.superpoint_width;
+    hgi.validate("--width");
+    extractor = std::make_unique<TrainingExtractor>(o.type, features, o.models, hgi);
+  }
   return extractor->extract(gray);
 }
 

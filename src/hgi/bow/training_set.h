@@ -35,6 +35,7 @@ struct TrainingSetOptions {
   /// Synthetic scenes added to the inputs, seeds kSyntheticTrainingSeed onwards.
   std::size_t synthetic_scenes = 0;
   feature::ModelOptions models;  ///< where the SuperPoint and saliency models are
+  int superpoint_width = -1;     ///< SuperPoint working width; -1: the feature settings' default
 };
 
 struct TrainingSet {

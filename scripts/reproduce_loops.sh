@@ -1,0 +1,75 @@
+#!/usr/bin/env bash
+# Reproduces the loop-detection tables of docs/LOOPS.md (the paper's Tables I-II layout):
+# renders the KITTI trajectories with `hgi_slam sim` (seed 1, half resolution: the evaluation
+# renders), runs the four detectors on each with `hgi_slam loops --mode all` and writes the
+# table to docs/LOOPS_TABLE.md and the PR curves to docs/images/loops/.
+#
+#   bash scripts/reproduce_loops.sh [NN ...]        (default: 06 07 05 00 02 09 08)
+#
+# Environment:
+#   RENDERS   folder of renders kNN/ (KITTI layout), reused when present   (/tmp/hgi-renders)
+#   OUT       folder for the `loops` outputs, one NN/ each                  (/tmp/hgi-loops)
+#   VOCAB     folder with orb, superpoint (or sift) and salient .hgivoc      (build/vocabularies;
+#             made by scripts/train_vocabularies.sh when absent)
+#   WIDTH     SuperPoint working width (default: the settings' HGI.SuperPoint.width)
+#   KITTI     a real KITTI odometry folder (sequences/NN, poses/NN.txt): used instead of renders
+#   EUROC     real EuRoC sequence folders (space-separated, each holding mav0/), run after KITTI
+#   LOOPS_ARGS extra arguments for `hgi_slam loops` (thresholds, --max-frames, ...)
+#   DOCS      where the table and figures go                                 (docs)
+# Sequence 08 revisits its streets in the opposite direction: an extra row beyond the paper.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+hgi=./build/src/hgi_slam
+[ -x "$hgi" ] || bash scripts/build.sh
+data=${HGI_DATA:-../shared/data}
+renders=${RENDERS:-/tmp/hgi-renders}
+out=${OUT:-/tmp/hgi-loops}
+vocab=${VOCAB:-build/vocabularies}
+docs=${DOCS:-docs}
+sequences=("$@")
+[ ${#sequences[@]} -gt 0 ] || sequences=(06 07 05 00 02 09 08)
+models_args=()
+[ -n "${HGI_MODELS:-}" ] && models_args=(--models "$HGI_MODELS")
+width_args=()
+[ -n "${WIDTH:-}" ] && width_args=(--width "$WIDTH")
+read -r -a extra <<<"${LOOPS_ARGS:-}"
+[ -f "$vocab/orb.hgivoc" ] || bash scripts/train_vocabularies.sh "$vocab"
+mkdir -p "$out" "$docs/images/loops"
+
+run_loops() {  # input, name, output folder
+  nice -n 10 "$hgi" loops "$1" --mode all --name "$2" --out "$3" --vocab "$vocab" \
+    "${models_args[@]}" "${width_args[@]}" "${extra[@]}"
+}
+
+tables=()
+for s in "${sequences[@]}"; do
+  if [ -n "${KITTI:-}" ]; then
+    input="$KITTI/sequences/$s"
+  else
+    render="$renders/k$s"
+    if [ ! -f "$render/poses/$s.txt" ]; then
+      nice -n 10 "$hgi" sim --poses "$data/kitti/poses/$s.txt" --times "$data/kitti/times/$s.txt" \
+        --calib "$data/kitti/calib/$s.txt" --seed 1 --out "$render"
+    fi
+    input="$render/sequences/$s"
+  fi
+  run_loops "$input" "KITTI $s" "$out/$s"
+  tables+=("$out/$s/table.md")
+  cp "$out/$s/pr_curves.png" "$docs/images/loops/kitti$s-pr.png"
+done
+for e in ${EUROC:-}; do
+  name=$(basename "$e")
+  run_loops "$e" "EuRoC $name" "$out/euroc-$name"
+  [ -f "$out/euroc-$name/table.md" ] && tables+=("$out/euroc-$name/table.md")
+done
+
+{
+  echo "<!-- written by scripts/reproduce_loops.sh on $(date -u +%F); do not edit by hand -->"
+  echo
+  echo "Loop detection, precision (P) and recall (R) in %, at each mode's default threshold;"
+  echo "ground truth 6 m / more than 50 frames / at least 30 m travelled."
+  echo
+  head -n 2 "${tables[0]}"
+  for t in "${tables[@]}"; do sed -n '3,$p' "$t"; done
+} >"$docs/LOOPS_TABLE.md"
+echo "wrote $docs/LOOPS_TABLE.md"

@@ -1,0 +1,308 @@
+// `hgi_slam loops SEQUENCE --mode orb|geometric|salient|hgi|all --out DIR`: runs the loop
+// detectors online over the HGI frames of a sequence (every third frame, the centre of a
+// triple) and, when the sequence has ground-truth poses, evaluates them (DESIGN.md section 5).
+// Features are computed once and shared by every mode; their bags of words are kept in
+// DIR/loop_words.bin so that re-running other thresholds or modes costs no feature extraction.
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include <spdlog/spdlog.h>
+
+#include "apps/commands.h"
+#include "apps/loops_outputs.h"
+#include "apps/sequence_options.h"
+#include "hgi/eval/loop_evaluation.h"
+#include "hgi/loop/loop_settings.h"
+#include "hgi/report/eval_plots.h"
+#include "hgi/report/metrics_json.h"
+#include "hgi/util/error.h"
+#include "hgi/util/progress.h"
+
+namespace fs = std::filesystem;
+
+namespace hgi::apps {
+
+namespace {
+
+struct LoopsOptions {
+  std::string input, out, mode = "hgi", name;
+  std::string vocab_dir = "build/vocabularies", orb_vocab, geometric_vocab, salient_vocab;
+  SequenceOptions sequence;
+  feature::ModelOptions models;
+  int width = -1;
+  std::size_t max_frames = 0;
+  bool no_cache = false;
+  eval::LoopRule rule;
+  // Detector overrides (negative / empty: the settings' value).
+  double hgi_threshold = -1, geometric_threshold = -1, salient_threshold = -1, orb_threshold = -1;
+  double storage_threshold = -1, orb_storage_threshold = -1, quantile = -1;
+  double geometric_normaliser = -1, salient_normaliser = -1;
+  int window = -1, orb_consistency = -1;
+  std::string normaliser;
+};
+
+std::vector<loop::LoopMode> ModesOf(const std::string& mode) {
+  if (mode == "all")
+    return {loop::LoopMode::kOrb, loop::LoopMode::kGeometric, loop::LoopMode::kSalient,
+            loop::LoopMode::kHgi};
+  try {
+    return {loop::ParseLoopMode(mode)};
+  } catch (const InputError& e) {
+    throw InputError("--mode", std::string(e.what()) + " or all");
+  }
+}
+
+loop::LoopSettings DetectorSettings(const LoopsOptions& o, const io::Settings& settings) {
+  loop::LoopSettings s = loop::LoopSettings::FromSettings(settings);
+  if (o.window >= 0) s.setTemporalWindow(static_cast<std::size_t>(o.window));
+  if (o.storage_threshold >= 0) s.setStorageThreshold(o.storage_threshold);
+  if (!o.normaliser.empty()) s.setNormaliserKind(loop::ParseNormaliserKind(o.normaliser));
+  if (o.geometric_normaliser >= 0) s.setGeometricNormaliser(o.geometric_normaliser);
+  if (o.salient_normaliser >= 0) s.setSalientNormaliser(o.salient_normaliser);
+  if (o.quantile >= 0) s.setQuantile(o.quantile);
+  if (o.hgi_threshold >= 0) s.hgi.fusion.threshold = o.hgi_threshold;
+  if (o.geometric_threshold >= 0) s.geometric.threshold = o.geometric_threshold;
+  if (o.salient_threshold >= 0) s.salient.threshold = o.salient_threshold;
+  if (o.orb_threshold >= 0) s.orb.threshold = o.orb_threshold;
+  if (o.orb_storage_threshold >= 0) s.orb.storage_threshold = o.orb_storage_threshold;
+  if (o.orb_consistency >= 0) s.orb.consistency = o.orb_consistency;
+  s.validate("loops options");
+  return s;
+}
+
+nlohmann::json SettingsJson(const loop::LoopSettings& s) {
+  const auto normaliser = [](const loop::NormaliserSettings& n) {
+    return nlohmann::json{{"kind", loop::ToString(n.kind)},
+                          {"constant", n.constant},
+                          {"quantile", n.quantile},
+                          {"window", n.window}};
+  };
+  return {{"temporal_window", s.hgi.gating.temporal_window},
+          {"storage_threshold", s.hgi.gating.storage_threshold},
+          {"hgi",
+           {{"threshold", s.hgi.fusion.threshold},
+            {"salient_weight", s.hgi.fusion.salient_weight},
+            {"geometric_weight", s.hgi.fusion.geometric_weight},
+            {"geometric_normaliser", normaliser(s.hgi.geometric_normaliser)},
+            {"salient_normaliser", normaliser(s.hgi.salient_normaliser)},
+            {"candidates_per_model", s.hgi.candidates_per_model}}},
+          {"geometric", {{"threshold", s.geometric.threshold}, {"normaliser", normaliser(s.geometric.normaliser)}}},
+          {"salient", {{"threshold", s.salient.threshold}, {"normaliser", normaliser(s.salient.normaliser)}}},
+          {"orb",
+           {{"threshold", s.orb.threshold},
+            {"storage_threshold", s.orb.storage_threshold},
+            {"consistency", s.orb.consistency},
+            {"min_common_words_ratio", s.orb.min_common_words_ratio},
+            {"min_accumulated_ratio", s.orb.min_accumulated_ratio},
+            {"group_neighbours", s.orb.group_neighbours}}}};
+}
+
+std::uint64_t FileSize(const std::string& path) {
+  std::error_code ec;
+  const auto size = fs::file_size(path, ec);
+  return ec ? 0 : size;
+}
+
+// The HGI frames' bags of words: from the cache when it was made the same way, else computed.
+std::vector<loop::LoopWordsRecord> ComputeWords(const LoopsOptions& o, io::FrameSource& source,
+                                                const io::Settings& settings, std::string* backends,
+                                                loop::LoopVocabularies* vocabularies_out) {
+  feature::HgiFeatureSettings hs = feature::HgiFeatureSettings::FromSettings(settings);
+  if (o.width >= 0) hs.superpoint.width = o.width;
+  hs.validate("--width");
+  auto geometric = feature::CreateGeometricExtractor(hs, o.models);
+  auto saliency = feature::CreateSaliencyModel(hs, o.models);
+  const std::string geometric_name = geometric.backend->name();
+  loop::LoopVocabularies vocabularies = loop::LoadLoopVocabularies(
+      o.vocab_dir, geometric_name, o.orb_vocab, o.geometric_vocab, o.salient_vocab);
+  *vocabularies_out = vocabularies;
+  *backends = "geometric: " + geometric.description + "; saliency: " + saliency.description +
+              "; vocabularies: " + vocabularies.description;
+  const std::size_t frames =
+      o.max_frames ? std::min(o.max_frames, source.size()) : source.size();
+  const std::string key = "frames " + std::to_string(frames) + " of " + source.path() + "; " +
+                          geometric_name + " width " + std::to_string(hs.superpoint.width) +
+                          "; " + saliency.backend->name() + "; orb " +
+                          std::to_string(FileSize(o.orb_vocab.empty() ? o.vocab_dir + "/orb.hgivoc" : o.orb_vocab)) +
+                          "; " + vocabularies.description;
+  const std::string cache = (fs::path(o.out) / "loop_words.bin").string();
+  if (!o.no_cache) {
+    if (auto records = loop::ReadLoopWordsFile(cache, key)) {
+      spdlog::info("bags of words of {} HGI frames from {}", records->size(), cache);
+      return std::move(*records);
+    }
+  }
+  spdlog::info("geometric features: {}", geometric.description);
+  spdlog::info("saliency: {}", saliency.description);
+  feature::HgiFeatureExtractor features(hs, std::move(geometric.backend), std::move(saliency.backend));
+  loop::LoopWordsExtractor extractor(std::move(features),
+                                     feature::OrbExtractor(feature::OrbSettings::FromSettings(settings)),
+                                     std::move(vocabularies));
+  std::vector<loop::LoopWordsRecord> records;
+  ProgressBar progress("features", frames);
+  for (std::size_t i = 0; i < frames; ++i) {
+    const io::Frame frame = source.read(i);
+    if (auto r = extractor.addFrame(i, frame.image)) records.push_back(std::move(*r));
+    progress.update(i + 1);
+  }
+  progress.finish();
+  loop::WriteLoopWordsFile(cache, key, records);
+  return records;
+}
+
+ModeRun RunMode(loop::LoopMode mode, const loop::LoopSettings& settings,
+                const loop::LoopVocabularies& vocabularies,
+                const std::vector<loop::LoopWordsRecord>& records) {
+  auto detector = loop::CreateLoopDetector(mode, settings, vocabularies);
+  ModeRun run{mode, detector->threshold(), {}, {}, 0};
+  for (const auto& r : records) {
+    const auto start = std::chrono::steady_clock::now();
+    run.queries.push_back(detector->process(r.words));
+    run.query_ms.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+  }
+  run.stored = detector->size();
+  return run;
+}
+
+// Ground-truth index of each frame (-1 without one).
+std::vector<long> GroundTruthIndex(io::FrameSource& source) {
+  std::vector<long> index(source.size(), -1);
+  const auto& frames = source.groundTruthFrames();
+  for (std::size_t i = 0; i < frames.size(); ++i)
+    if (frames[i] < index.size()) index[frames[i]] = static_cast<long>(i);
+  return index;
+}
+
+void RunLoopsCommand(const LoopsOptions& o) {
+  const io::Settings settings =
+      o.sequence.settings.empty() ? io::Settings() : io::Settings::Load(o.sequence.settings);
+  const std::vector<loop::LoopMode> modes = ModesOf(o.mode);
+  const loop::LoopSettings detector_settings = DetectorSettings(o, settings);
+  std::unique_ptr<io::FrameSource> source = OpenSequence(o.input, o.sequence);
+  if (source->size() < feature::kTripleFrames)
+    throw InputError(o.input, "fewer than 3 frames: no HGI frame");
+  fs::create_directories(o.out);
+
+  std::string backends;
+  loop::LoopVocabularies vocabularies;
+  const std::vector<loop::LoopWordsRecord> records =
+      ComputeWords(o, *source, settings, &backends, &vocabularies);
+  settings.warnUnknownKeys();
+
+  std::vector<ModeRun> runs;
+  for (loop::LoopMode mode : modes) {
+    runs.push_back(RunMode(mode, detector_settings, vocabularies, records));
+    const fs::path dir = fs::path(o.out) / loop::ToString(mode);
+    fs::create_directories(dir);
+    WriteQueriesCsv((dir / "queries.csv").string(), runs.back().queries);
+    WriteLoopsCsv((dir / "loops.csv").string(), runs.back().queries);
+  }
+  WriteTimingCsv((fs::path(o.out) / "timing.csv").string(), records, runs);
+  const nlohmann::json timing = TimingJson(records, runs);
+
+  const std::string name = o.name.empty() ? fs::path(o.input).filename().string() : o.name;
+  nlohmann::json summary = {{"sequence", o.input},
+                            {"name", name},
+                            {"frames", source->size()},
+                            {"hgi_frames", records.size()},
+                            {"backends", backends},
+                            {"settings", SettingsJson(detector_settings)},
+                            {"timing", timing}};
+  std::printf("%s: %zu HGI frames (%s)\n", name.c_str(), records.size(), backends.c_str());
+
+  const io::Trajectory& poses = source->groundTruth();
+  const std::vector<long> gt_index = GroundTruthIndex(*source);
+  if (!poses.empty()) {
+    const eval::LoopGroundTruth travel(poses, o.rule);
+    const eval::LoopGroundTruth gap_only(poses, o.rule.FrameGapOnly());
+    eval::QuerySelection listed;
+    listed.mode = eval::QuerySelection::Mode::kListed;
+    std::vector<ModeEvaluation> evaluations;
+    for (const auto& run : runs) {
+      std::vector<eval::LoopDetection> detections;
+      for (auto d : DetectionsOf(run.queries)) {
+        if (d.query >= static_cast<long>(gt_index.size()) || gt_index[d.query] < 0) continue;
+        d.query = gt_index[d.query];
+        if (d.match >= 0) d.match = gt_index[d.match];
+        detections.push_back(d);
+      }
+      evaluations.push_back({run.mode, eval::EvaluateLoops(detections, travel, listed, run.threshold),
+                             eval::EvaluateLoops(detections, gap_only, listed, run.threshold)});
+      const auto& p = evaluations.back().travel.at_threshold;
+      std::printf("  %-9s threshold %.4g: precision %.4f recall %.4f (TP %zu FP %zu of %zu loop "
+                  "queries), max recall at 100%% precision %.4f, stored %zu\n",
+                  loop::ToString(run.mode).c_str(), run.threshold, p.precision, p.recall,
+                  p.true_positives, p.false_positives, p.positives,
+                  evaluations.back().travel.max_recall_at_full_precision, run.stored);
+    }
+    nlohmann::json modes_json = nlohmann::json::object();
+    std::vector<report::NamedLoopEvaluation> curves;
+    for (const auto& e : evaluations) {
+      modes_json[loop::ToString(e.mode)] = {{"travel_rule", report::ToJson(e.travel)},
+                                            {"frame_gap_only_rule", report::ToJson(e.gap_only)}};
+      curves.push_back({loop::ToString(e.mode), &e.travel});
+    }
+    summary["rule"] = report::ToJson(o.rule);
+    summary["evaluation"] = modes_json;
+    report::SavePrCurves((fs::path(o.out) / "pr_curves.png").string(), curves,
+                         name + ": loop detection PR (" + o.rule.Describe() + ")");
+    std::ofstream table(fs::path(o.out) / "table.md");
+    table << MarkdownTable(name, evaluations);
+  } else {
+    std::printf("  no ground truth: detections written, nothing evaluated\n");
+  }
+  report::WriteJson((fs::path(o.out) / "evaluation.json").string(), summary);
+  const auto& t = timing["hgi_total_per_triple"];
+  std::printf("  HGI time per triple: mean %.1f ms, median %.1f ms\n", t["mean_ms"].get<double>(),
+              t["median_ms"].get<double>());
+}
+
+}  // namespace
+
+void RegisterLoopsCommand(CLI::App& app) {
+  auto o = std::make_shared<LoopsOptions>();
+  CLI::App* cmd = app.add_subcommand("loops", "Loop detection over the HGI frames, and its evaluation");
+  cmd->add_option("sequence", o->input, "Sequence (any layout `info` reads)")->required();
+  cmd->add_option("--mode", o->mode, "orb, geometric, salient, hgi or all")->capture_default_str();
+  cmd->add_option("--out", o->out, "Output folder")->required();
+  cmd->add_option("--name", o->name, "Sequence name in the table (default: the folder's)");
+  cmd->add_option("--vocab", o->vocab_dir, "Folder with orb, superpoint or sift, and salient .hgivoc")
+      ->capture_default_str();
+  cmd->add_option("--orb-vocab", o->orb_vocab, "ORB vocabulary file");
+  cmd->add_option("--geometric-vocab", o->geometric_vocab, "SuperPoint (or SIFT) vocabulary file");
+  cmd->add_option("--salient-vocab", o->salient_vocab, "Salient vocabulary file");
+  cmd->add_option("--models", o->models.models_dir, "Folder with the ONNX models");
+  cmd->add_option("--superpoint", o->models.superpoint_model, "SuperPoint ONNX file");
+  cmd->add_option("--saliency", o->models.saliency_model, "Saliency ONNX file");
+  cmd->add_option("--width", o->width, "SuperPoint working width (multiple of 8, 0: native)");
+  cmd->add_option("--max-frames", o->max_frames, "Only the first N frames (0: all)");
+  cmd->add_flag("--no-cache", o->no_cache, "Recompute features even if DIR/loop_words.bin fits");
+  cmd->add_option("--radius", o->rule.radius, "Ground truth: largest revisit distance, m")
+      ->capture_default_str();
+  cmd->add_option("--min-gap", o->rule.min_gap, "Ground truth: more than this many frames apart")
+      ->capture_default_str();
+  cmd->add_option("--min-travel", o->rule.min_travel, "Ground truth: at least this path, m")
+      ->capture_default_str();
+  cmd->add_option("--hgi-threshold", o->hgi_threshold, "Fused score s_th");
+  cmd->add_option("--geometric-threshold", o->geometric_threshold, "Geometric-only F(d) threshold");
+  cmd->add_option("--salient-threshold", o->salient_threshold, "Salient-only F(d) threshold");
+  cmd->add_option("--orb-threshold", o->orb_threshold, "ORB raw score threshold");
+  cmd->add_option("--storage-threshold", o->storage_threshold,
+                  "Store a frame when its similarity to the last stored is below this");
+  cmd->add_option("--orb-storage-threshold", o->orb_storage_threshold,
+                  "ORB: store when the raw score to the last stored is below this");
+  cmd->add_option("--window", o->window, "Temporal window, stored frames");
+  cmd->add_option("--normaliser", o->normaliser, "Score normaliser: constant, previous, quantile");
+  cmd->add_option("--geometric-normaliser", o->geometric_normaliser, "Constant s_hat, geometric");
+  cmd->add_option("--salient-normaliser", o->salient_normaliser, "Constant s_hat, salient");
+  cmd->add_option("--quantile", o->quantile, "Running-quantile normaliser's quantile");
+  cmd->add_option("--orb-consistency", o->orb_consistency, "ORB consistent queries in a row");
+  AddSequenceOptions(cmd, &o->sequence);
+  cmd->callback([o] { RunLoopsCommand(*o); });
+}
+
+}  // namespace hgi::apps

@@ -1,0 +1,57 @@
+#include "hgi/loop/bow_loop_detector.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace hgi::loop {
+
+BowLoopDetector::BowLoopDetector(LoopMode mode, bow::Scoring scoring,
+                                 const BowLoopSettings& settings)
+    : mode_(mode), settings_(settings), model_(scoring, settings.normaliser), gate_(settings.gating) {
+  if (mode != LoopMode::kGeometric && mode != LoopMode::kSalient)
+    throw std::invalid_argument("BowLoopDetector: mode must be geometric or salient");
+}
+
+const bow::BowVector& BowLoopDetector::wordsOf(const LoopWords& words) const {
+  return mode_ == LoopMode::kGeometric ? words.geometric : words.salient;
+}
+
+LoopQuery BowLoopDetector::process(const LoopWords& words) {
+  const bow::BowVector& query = wordsOf(words);
+  LoopQuery q;
+  q.frame = words.frame;
+  model_.beginQuery(query);
+  const std::size_t stored = frames_.size();
+  double best_raw = 0;
+  if (stored >= settings_.gating.temporal_window) {
+    const auto max_entry = static_cast<bow::EntryId>(stored - settings_.gating.temporal_window);
+    for (const auto& r : model_.candidates(query, settings_.candidates, max_entry)) {
+      best_raw = std::max(best_raw, r.score);
+      if (!gate_.admits(stored, r.entry)) continue;
+      // Results come highest score first: the first admitted one is the best.
+      const double d = model_.distance(r.score);
+      q.match = static_cast<long>(frames_[r.entry]);
+      q.score = FusionKernel(d);
+      (mode_ == LoopMode::kGeometric ? q.geometric_score : q.salient_score) = r.score;
+      (mode_ == LoopMode::kGeometric ? q.geometric_distance : q.salient_distance) = d;
+      q.eligible = true;
+      q.accepted = q.score > settings_.threshold;
+      if (q.accepted) gate_.markClosed(r.entry);
+      break;
+    }
+  }
+  std::optional<double> to_last;
+  if (stored > 0)
+    to_last = FusionKernel(
+        model_.constantDistance(model_.score(query, static_cast<bow::EntryId>(stored - 1))));
+  q.similarity_to_last_stored = to_last.value_or(-1);
+  if (gate_.shouldStore(to_last)) {
+    model_.add(query);
+    frames_.push_back(words.frame);
+    q.stored = true;
+  }
+  model_.endQuery(query, best_raw);
+  return q;
+}
+
+}  // namespace hgi::loop

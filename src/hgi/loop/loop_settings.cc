@@ -1,0 +1,99 @@
+#include "hgi/loop/loop_settings.h"
+
+#include "hgi/util/error.h"
+
+namespace hgi::loop {
+
+LoopSettings::LoopSettings() {
+  // Chosen on the training renders (docs/LOOPS.md, "Choosing the defaults").
+}
+
+void LoopSettings::setTemporalWindow(std::size_t window) {
+  orb.gating.temporal_window = window;
+  geometric.gating.temporal_window = window;
+  salient.gating.temporal_window = window;
+  hgi.gating.temporal_window = window;
+}
+
+void LoopSettings::setStorageThreshold(double threshold) {
+  geometric.gating.storage_threshold = threshold;
+  salient.gating.storage_threshold = threshold;
+  hgi.gating.storage_threshold = threshold;
+}
+
+void LoopSettings::setNormaliserKind(NormaliserKind kind) {
+  geometric.normaliser.kind = kind;
+  salient.normaliser.kind = kind;
+  hgi.geometric_normaliser.kind = kind;
+  hgi.salient_normaliser.kind = kind;
+}
+
+void LoopSettings::setGeometricNormaliser(double constant) {
+  geometric.normaliser.constant = constant;
+  hgi.geometric_normaliser.constant = constant;
+}
+
+void LoopSettings::setSalientNormaliser(double constant) {
+  salient.normaliser.constant = constant;
+  hgi.salient_normaliser.constant = constant;
+}
+
+void LoopSettings::setQuantile(double quantile) {
+  geometric.normaliser.quantile = quantile;
+  salient.normaliser.quantile = quantile;
+  hgi.geometric_normaliser.quantile = quantile;
+  hgi.salient_normaliser.quantile = quantile;
+}
+
+LoopSettings LoopSettings::FromSettings(const io::Settings& s) {
+  LoopSettings o;
+  o.setTemporalWindow(static_cast<std::size_t>(
+      s.getInt("Loop.temporalWindow", static_cast<int>(o.hgi.gating.temporal_window))));
+  o.setStorageThreshold(s.getDouble("Loop.storageThreshold", o.hgi.gating.storage_threshold));
+  o.setNormaliserKind(ParseNormaliserKind(
+      s.getString("Loop.normaliser", ToString(o.hgi.geometric_normaliser.kind))));
+  o.setGeometricNormaliser(
+      s.getDouble("Loop.geometricNormaliser", o.hgi.geometric_normaliser.constant));
+  o.setSalientNormaliser(s.getDouble("Loop.salientNormaliser", o.hgi.salient_normaliser.constant));
+  o.setQuantile(s.getDouble("Loop.quantile", o.hgi.geometric_normaliser.quantile));
+  o.hgi.fusion.threshold = s.getDouble("Loop.hgi.threshold", o.hgi.fusion.threshold);
+  o.geometric.threshold = s.getDouble("Loop.geometric.threshold", o.geometric.threshold);
+  o.salient.threshold = s.getDouble("Loop.salient.threshold", o.salient.threshold);
+  o.orb.threshold = s.getDouble("Loop.orb.threshold", o.orb.threshold);
+  o.orb.storage_threshold = s.getDouble("Loop.orb.storageThreshold", o.orb.storage_threshold);
+  o.orb.consistency = s.getInt("Loop.orb.consistency", o.orb.consistency);
+  return o;
+}
+
+void LoopSettings::validate(const std::string& origin) const {
+  const auto check = [&](bool ok, const std::string& what) {
+    if (!ok) throw InputError(origin, what);
+  };
+  check(hgi.gating.temporal_window >= 1, "the temporal window must be at least 1 HGI frame");
+  for (const NormaliserSettings* n : {&geometric.normaliser, &salient.normaliser,
+                                      &hgi.geometric_normaliser, &hgi.salient_normaliser}) {
+    check(n->constant > 0, "a score normaliser must be positive");
+    check(n->quantile > 0 && n->quantile <= 1, "the normaliser quantile must be in (0, 1]");
+  }
+  check(hgi.fusion.salient_weight >= 0 && hgi.fusion.geometric_weight >= 0,
+        "fusion weights must not be negative");
+  check(orb.consistency >= 0, "the ORB consistency count must not be negative");
+}
+
+std::unique_ptr<LoopDetector> CreateLoopDetector(LoopMode mode, const LoopSettings& settings,
+                                                 const LoopVocabularies& v) {
+  const bow::Scoring geometric =
+      std::visit([](const auto& g) { return g.scoring(); }, *v.geometric);
+  switch (mode) {
+    case LoopMode::kOrb: return std::make_unique<OrbLoopDetector>(v.orb->scoring(), settings.orb);
+    case LoopMode::kGeometric:
+      return std::make_unique<BowLoopDetector>(mode, geometric, settings.geometric);
+    case LoopMode::kSalient:
+      return std::make_unique<BowLoopDetector>(mode, v.salient->scoring(), settings.salient);
+    case LoopMode::kHgi:
+      return std::make_unique<HgiLoopDetector>(geometric, v.salient->scoring(), settings.hgi);
+  }
+  return nullptr;
+}
+
+}  // namespace hgi::loop

@@ -1,0 +1,46 @@
+#pragma once
+// The settings of all four detectors, read from the `Loop.*` keys of a settings file
+// (defaults for absent keys), and the factory that builds a detector for a mode.
+
+#include <memory>
+
+#include "hgi/io/settings.h"
+#include "hgi/loop/bow_loop_detector.h"
+#include "hgi/loop/hgi_loop_detector.h"
+#include "hgi/loop/loop_words.h"
+#include "hgi/loop/orb_loop_detector.h"
+
+namespace hgi::loop {
+
+struct LoopSettings {
+  OrbLoopSettings orb;
+  BowLoopSettings geometric;
+  BowLoopSettings salient;
+  HgiLoopSettings hgi;
+
+  /// The defaults chosen on the training renders (docs/LOOPS.md).
+  LoopSettings();
+  /// Loop.temporalWindow, Loop.storageThreshold, Loop.normaliser, Loop.geometricNormaliser,
+  /// Loop.salientNormaliser, Loop.quantile, Loop.hgi.threshold, Loop.geometric.threshold,
+  /// Loop.salient.threshold, Loop.orb.threshold, Loop.orb.storageThreshold,
+  /// Loop.orb.consistency.
+  static LoopSettings FromSettings(const io::Settings& settings);
+  /// Throws InputError naming `origin` for values out of range.
+  void validate(const std::string& origin) const;
+
+  /// Sets the temporal window of every mode.
+  void setTemporalWindow(std::size_t window);
+  /// Sets the storage threshold (fused similarity) of the geometric, salient and HGI modes.
+  void setStorageThreshold(double threshold);
+  /// Sets the normaliser kind of the geometric, salient and HGI modes.
+  void setNormaliserKind(NormaliserKind kind);
+  /// Sets the constant normaliser of the geometric model (geometric and HGI modes).
+  void setGeometricNormaliser(double constant);
+  void setSalientNormaliser(double constant);
+  void setQuantile(double quantile);
+};
+
+std::unique_ptr<LoopDetector> CreateLoopDetector(LoopMode mode, const LoopSettings& settings,
+                                                 const LoopVocabularies& vocabularies);
+
+}  // namespace hgi::loop

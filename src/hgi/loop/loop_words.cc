@@ -1,0 +1,213 @@
+#include "hgi/loop/loop_words.h"
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "hgi/bow/checksum.h"
+#include "hgi/bow/vocabulary_io.h"
+#include "hgi/util/error.h"
+
+namespace fs = std::filesystem;
+
+namespace hgi::loop {
+
+namespace {
+
+std::string PickFile(const std::string& folder, const std::string& file, const std::string& name) {
+  if (!file.empty()) return file;
+  const fs::path path = fs::path(folder) / name;
+  if (!fs::exists(path))
+    throw InputError(path.string(),
+                     "vocabulary not found (train the defaults with scripts/train_vocabularies.sh, "
+                     "or name the file)");
+  return path.string();
+}
+
+}  // namespace
+
+LoopVocabularies LoadLoopVocabularies(const std::string& folder, const std::string& geometric_backend,
+                                      const std::string& orb_file, const std::string& geometric_file,
+                                      const std::string& salient_file) {
+  LoopVocabularies v;
+  const bool sift = geometric_backend == "sift";
+  const std::string orb = PickFile(folder, orb_file, "orb.hgivoc");
+  const std::string geometric =
+      PickFile(folder, geometric_file, sift ? "sift.hgivoc" : "superpoint.hgivoc");
+  const std::string salient = PickFile(folder, salient_file, "salient.hgivoc");
+  v.orb = std::make_shared<bow::OrbVocabulary>(bow::LoadVocabulary<bow::BinaryDescriptor256>(orb));
+  if (sift)
+    v.geometric = std::make_shared<GeometricVocabulary>(
+        bow::LoadVocabulary<bow::FloatDescriptor128>(geometric));
+  else
+    v.geometric = std::make_shared<GeometricVocabulary>(
+        bow::LoadVocabulary<bow::FloatDescriptor256>(geometric));
+  v.salient =
+      std::make_shared<bow::SalientVocabulary>(bow::LoadVocabulary<bow::ByteDescriptor128>(salient));
+  v.description = "orb " + orb + ", geometric " + geometric + ", salient " + salient;
+  return v;
+}
+
+LoopWordsExtractor::LoopWordsExtractor(feature::HgiFeatureExtractor features,
+                                       feature::OrbExtractor orb, LoopVocabularies vocabularies)
+    : features_(std::move(features)), orb_(std::move(orb)), vocabularies_(std::move(vocabularies)) {}
+
+std::optional<LoopWordsRecord> LoopWordsExtractor::addFrame(std::size_t index, const cv::Mat& gray) {
+  std::optional<feature::HgiFrame> h = features_.addFrame(index, gray);
+  const cv::Mat centre = previous_gray_;
+  const std::size_t centre_index = previous_index_;
+  previous_gray_ = gray;
+  previous_index_ = index;
+  if (!h) return std::nullopt;
+  if (h->frame != centre_index) throw std::logic_error("LoopWordsExtractor: triple out of order");
+  LoopWordsRecord r;
+  r.words.frame = h->frame;
+  r.times = h->times;
+  feature::OrbFeatures orb;
+  {
+    ScopedStage stage(&r.times, "orb_features");
+    orb = orb_.extract(centre);
+  }
+  {
+    ScopedStage stage(&r.times, "bow_orb");
+    r.words.orb = vocabularies_.orb->transform(orb.descriptors);
+  }
+  {
+    ScopedStage stage(&r.times, "bow_geometric");
+    const cv::Mat& d = h->geometric.features.descriptors;
+    if (!d.empty())
+      r.words.geometric = std::visit([&](const auto& v) { return v.transform(d); }, *vocabularies_.geometric);
+  }
+  {
+    ScopedStage stage(&r.times, "bow_salient");
+    if (!h->salient.descriptors.empty())
+      r.words.salient = vocabularies_.salient->transform(h->salient.descriptors);
+  }
+  return r;
+}
+
+// ---- cache file ----
+
+namespace {
+
+constexpr char kMagic[8] = {'H', 'G', 'I', 'L', 'O', 'O', 'P', 'W'};
+constexpr std::uint32_t kVersion = 1;
+
+template <typename T>
+void Put(std::string* out, T value) {
+  out->append(reinterpret_cast<const char*>(&value), sizeof(T));
+}
+
+void PutString(std::string* out, const std::string& s) {
+  Put<std::uint32_t>(out, static_cast<std::uint32_t>(s.size()));
+  out->append(s);
+}
+
+void PutBow(std::string* out, const bow::BowVector& v) {
+  Put<std::uint32_t>(out, static_cast<std::uint32_t>(v.size()));
+  for (const auto& e : v) {
+    Put<std::uint32_t>(out, e.word);
+    Put<double>(out, e.weight);
+  }
+}
+
+class Reader {
+ public:
+  Reader(const std::string& path, const std::string& data, std::size_t end)
+      : path_(path), data_(data), end_(end) {}
+  template <typename T>
+  T get() {
+    need(sizeof(T));
+    T value;
+    std::memcpy(&value, data_.data() + pos_, sizeof(T));
+    pos_ += sizeof(T);
+    return value;
+  }
+  std::string getString() {
+    const auto n = get<std::uint32_t>();
+    need(n);
+    std::string s = data_.substr(pos_, n);
+    pos_ += n;
+    return s;
+  }
+  bow::BowVector getBow() {
+    const auto n = get<std::uint32_t>();
+    std::vector<bow::WordWeight> items(n);
+    for (auto& item : items) {
+      item.word = get<std::uint32_t>();
+      item.weight = get<double>();
+    }
+    return bow::BowVector::FromSorted(std::move(items));
+  }
+
+ private:
+  void need(std::size_t n) const {
+    if (pos_ + n > end_) throw InputError(path_, "truncated loop-words file");
+  }
+  const std::string& path_;
+  const std::string& data_;
+  std::size_t end_;
+  std::size_t pos_ = 0;
+};
+
+}  // namespace
+
+void WriteLoopWordsFile(const std::string& path, const std::string& key,
+                        const std::vector<LoopWordsRecord>& records) {
+  std::string out(kMagic, sizeof(kMagic));
+  Put<std::uint32_t>(&out, kVersion);
+  PutString(&out, key);
+  Put<std::uint64_t>(&out, records.size());
+  for (const auto& r : records) {
+    Put<std::uint64_t>(&out, r.words.frame);
+    PutBow(&out, r.words.orb);
+    PutBow(&out, r.words.geometric);
+    PutBow(&out, r.words.salient);
+    Put<std::uint32_t>(&out, static_cast<std::uint32_t>(r.times.stages().size()));
+    for (const auto& [stage, ms] : r.times.stages()) {
+      PutString(&out, stage);
+      Put<double>(&out, ms);
+    }
+  }
+  Put<std::uint64_t>(&out, bow::Checksum64(out.data(), out.size()));
+  std::ofstream file(path, std::ios::binary);
+  file.write(out.data(), static_cast<std::streamsize>(out.size()));
+  if (!file) throw InputError(path, "cannot write loop-words file");
+}
+
+std::optional<std::vector<LoopWordsRecord>> ReadLoopWordsFile(const std::string& path,
+                                                              const std::string& key) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) return std::nullopt;
+  std::stringstream buffer;
+  buffer << file.rdbuf();
+  const std::string data = buffer.str();
+  if (data.size() < sizeof(kMagic) + 12 || std::memcmp(data.data(), kMagic, sizeof(kMagic)) != 0)
+    throw InputError(path, "not a loop-words file");
+  const std::size_t end = data.size() - sizeof(std::uint64_t);
+  std::uint64_t stored_checksum;
+  std::memcpy(&stored_checksum, data.data() + end, sizeof(stored_checksum));
+  if (stored_checksum != bow::Checksum64(data.data(), end))
+    throw InputError(path, "corrupt loop-words file (checksum mismatch)");
+  Reader in(path, data, end);
+  for (std::size_t i = 0; i < sizeof(kMagic); ++i) in.get<char>();
+  if (in.get<std::uint32_t>() != kVersion) return std::nullopt;
+  if (in.getString() != key) return std::nullopt;
+  const auto count = in.get<std::uint64_t>();
+  std::vector<LoopWordsRecord> records(count);
+  for (auto& r : records) {
+    r.words.frame = in.get<std::uint64_t>();
+    r.words.orb = in.getBow();
+    r.words.geometric = in.getBow();
+    r.words.salient = in.getBow();
+    const auto stages = in.get<std::uint32_t>();
+    for (std::uint32_t s = 0; s < stages; ++s) {
+      const std::string name = in.getString();
+      r.times.add(name, in.get<double>());
+    }
+  }
+  return records;
+}
+
+}  // namespace hgi::loop

@@ -1,0 +1,155 @@
+// `hgi_slam loops` end to end on a short built-in loop: a block driven twice (rendered small),
+// vocabularies trained in the test on another world, the model-free features (SIFT and
+// spectral-residual saliency) so that it runs anywhere. Checks the files, the CSV layout,
+// the evaluation against the render's ground truth, the feature cache and bad input.
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "hgi/eval/loop_detections.h"
+#include "hgi/eval/loop_ground_truth.h"
+#include "hgi/io/trajectory.h"
+#include "test_data.h"
+
+namespace hgi::loop {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string FirstLine(const fs::path& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  return line;
+}
+
+std::string ReadAll(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+class LoopsCommand : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new testing::TempDir();
+    const fs::path root = dir_->path();
+    std::string out;
+    // The evaluated loop: two laps of a block, 1.6 m a frame, quarter of the KITTI camera.
+    ASSERT_EQ(testing::RunHgiSlam("sim --shape loop --laps 2 --speed 16 --scale 0.25 --seed 1 --out " +
+                                      (root / "loop").string(), &out), 0) << out;
+    // The vocabularies' training world: another shape and seed.
+    ASSERT_EQ(testing::RunHgiSlam("sim --shape eight --laps 1 --speed 16 --scale 0.25 --seed 1001 --out " +
+                                      (root / "train").string(), &out), 0) << out;
+    const std::string train = (root / "train" / "sequences" / "00").string();
+    fs::create_directories(root / "vocab");
+    for (const char* type : {"orb", "sift", "salient"}) {
+      ASSERT_EQ(testing::RunHgiSlam(std::string("vocab train --type ") + type + " " + train +
+                                        " -k 8 -L 4 --max-images 80 --out " +
+                                        (root / "vocab" / (std::string(type) + ".hgivoc")).string(),
+                                    &out), 0) << out;
+    }
+    std::ofstream(root / "fallback.yaml") << "%YAML:1.0\nHGI.SuperPoint.backend: sift\n"
+                                             "HGI.Saliency.backend: spectral\n";
+  }
+  static void TearDownTestSuite() {
+    delete dir_;
+    dir_ = nullptr;
+  }
+  static std::string Run(const std::string& out_dir, std::string* output) {
+    const fs::path root = dir_->path();
+    return std::to_string(testing::RunHgiSlam(
+        "loops " + (root / "loop" / "sequences" / "00").string() + " --mode all --settings " +
+            (root / "fallback.yaml").string() + " --vocab " + (root / "vocab").string() +
+            " --out " + out_dir, output));
+  }
+  static testing::TempDir* dir_;
+};
+testing::TempDir* LoopsCommand::dir_ = nullptr;
+
+TEST_F(LoopsCommand, WritesDetectionsAndEvaluatesThemAgainstGroundTruth) {
+  const fs::path out = dir_->path() / "out";
+  std::string output;
+  ASSERT_EQ(Run(out.string(), &output), "0") << output;
+  for (const char* mode : {"orb", "geometric", "salient", "hgi"}) {
+    EXPECT_EQ(FirstLine(out / mode / "loops.csv"), "query_frame,match_frame,score") << mode;
+    EXPECT_EQ(FirstLine(out / mode / "queries.csv").rfind("query_frame,match_frame,score,", 0), 0u);
+  }
+  EXPECT_EQ(FirstLine(out / "timing.csv").rfind("frame,", 0), 0u);
+  EXPECT_TRUE(fs::file_size(out / "pr_curves.png") > 1000);
+  EXPECT_NE(ReadAll(out / "table.md").find("| hgi P | hgi R |"), std::string::npos);
+
+  // Every HGI frame is a query (frames 1, 4, 7, ...).
+  const io::Trajectory poses = io::ReadTrajectory((dir_->path() / "loop" / "poses" / "00.txt").string());
+  const auto queries = eval::ReadLoopDetections((out / "hgi" / "queries.csv").string());
+  ASSERT_EQ(queries.size(), poses.size() / 3);  // complete triples
+  for (std::size_t i = 0; i < queries.size(); ++i) EXPECT_EQ(queries[i].query, long(3 * i + 1));
+
+  // Checked here against the ground truth independently of the command's own evaluation:
+  // walking the HGI candidates from the highest score down, the true revisits come first: at
+  // 100% precision most of the second lap is found.
+  const eval::LoopGroundTruth gt(poses, eval::LoopRule{});
+  std::size_t loop_queries = 0;
+  std::vector<eval::LoopDetection> candidates;
+  for (const auto& q : queries) {
+    loop_queries += gt.HasLoop(static_cast<std::size_t>(q.query));
+    if (q.has_candidate()) candidates.push_back(q);
+  }
+  ASSERT_GT(loop_queries, 40u);
+  std::sort(candidates.begin(), candidates.end(),
+            [](const auto& a, const auto& b) { return a.score > b.score; });
+  std::size_t true_before_first_false = 0;
+  while (true_before_first_false < candidates.size() &&
+         gt.IsLoopPair(candidates[true_before_first_false].query,
+                       candidates[true_before_first_false].match))
+    ++true_before_first_false;
+  EXPECT_GE(true_before_first_false, loop_queries * 8 / 10)
+      << true_before_first_false << " of " << loop_queries;
+  // The accepted loops are the candidates above the threshold.
+  const auto summary = nlohmann::json::parse(ReadAll(out / "evaluation.json"));
+  const double threshold = summary["settings"]["hgi"]["threshold"].get<double>();
+  const auto loops = eval::ReadLoopDetections((out / "hgi" / "loops.csv").string());
+  std::size_t true_loops = 0;
+  for (const auto& l : loops) {
+    EXPECT_GT(l.score, threshold);
+    true_loops += gt.IsLoopPair(l.query, l.match);
+  }
+
+  // The command's evaluation agrees.
+  const auto& hgi = summary["evaluation"]["hgi"]["travel_rule"];
+  EXPECT_EQ(hgi["at_threshold"]["true_positives"].get<std::size_t>(), true_loops);
+  EXPECT_EQ(hgi["at_threshold"]["positives"].get<std::size_t>(), loop_queries);
+  EXPECT_NEAR(hgi["max_recall_at_100_precision"].get<double>(),
+              double(true_before_first_false) / double(loop_queries), 1e-9);
+  EXPECT_GT(summary["timing"]["hgi_total_per_triple"]["mean_ms"].get<double>(), 0);
+
+  // A second run reads the bags of words back and decides the same.
+  std::string again;
+  ASSERT_EQ(Run(out.string(), &again), "0") << again;
+  EXPECT_NE(again.find("loop_words.bin"), std::string::npos) << again;
+  const auto loops_again = eval::ReadLoopDetections((out / "hgi" / "loops.csv").string());
+  ASSERT_EQ(loops_again.size(), loops.size());
+  for (std::size_t i = 0; i < loops.size(); ++i) EXPECT_EQ(loops_again[i].match, loops[i].match);
+}
+
+TEST_F(LoopsCommand, BadInputGivesOneLineAndExitCode2) {
+  std::string out;
+  EXPECT_EQ(testing::RunHgiSlam("loops /nonexistent/seq --out " + dir_->file("bad"), &out), 2);
+  EXPECT_NE(out.find("/nonexistent/seq"), std::string::npos) << out;
+  EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << out;
+  const std::string seq = (dir_->path() / "loop" / "sequences" / "00").string();
+  EXPECT_EQ(testing::RunHgiSlam("loops " + seq + " --mode fancy --out " + dir_->file("bad"), &out), 2);
+  EXPECT_NE(out.find("fancy"), std::string::npos) << out;
+  EXPECT_EQ(testing::RunHgiSlam("loops " + seq + " --vocab /nonexistent --settings " +
+                                    dir_->file("fallback.yaml") + " --out " + dir_->file("bad"), &out), 2);
+  EXPECT_NE(out.find("/nonexistent/orb.hgivoc"), std::string::npos) << out;
+}
+
+}  // namespace
+}  // namespace hgi::loop
