@@ -11,7 +11,7 @@
 #   OUT       folder for the `loops` outputs, one NN/ each                  (/tmp/hgi-loops)
 #   VOCAB     folder with orb, superpoint (or sift) and salient .hgivoc      (build/vocabularies;
 #             made by scripts/train_vocabularies.sh when absent)
-#   WIDTH     SuperPoint working width (default: the settings' HGI.SuperPoint.width)
+#   WIDTH     SuperPoint working width (default 320, chosen in docs/LOOPS.md)
 #   KITTI     a real KITTI odometry folder (sequences/NN, poses/NN.txt): used instead of renders
 #   EUROC     real EuRoC sequence folders (space-separated, each holding mav0/), run after KITTI
 #   LOOPS_ARGS extra arguments for `hgi_slam loops` (thresholds, --max-frames, ...)
@@ -30,14 +30,15 @@ sequences=("$@")
 [ ${#sequences[@]} -gt 0 ] || sequences=(06 07 05 00 02 09 08)
 models_args=()
 [ -n "${HGI_MODELS:-}" ] && models_args=(--models "$HGI_MODELS")
-width_args=()
-[ -n "${WIDTH:-}" ] && width_args=(--width "$WIDTH")
+width_args=(--width "${WIDTH:-320}")
 read -r -a extra <<<"${LOOPS_ARGS:-}"
 [ -f "$vocab/orb.hgivoc" ] || bash scripts/train_vocabularies.sh "$vocab"
 mkdir -p "$out" "$docs/images/loops"
 
-run_loops() {  # input, name, output folder
-  nice -n 10 "$hgi" loops "$1" --mode all --name "$2" --out "$3" --vocab "$vocab" \
+run_loops() {  # input, name, output folder; the process CPU time goes to OUT/NN/cpu_time.txt
+  mkdir -p "$3"
+  /usr/bin/time -f "%e s wall, %U s user, %S s system, %M KB peak" -o "$3/cpu_time.txt" \
+    nice -n 10 "$hgi" loops "$1" --mode all --name "$2" --out "$3" --vocab "$vocab" \
     "${models_args[@]}" "${width_args[@]}" "${extra[@]}"
 }
 

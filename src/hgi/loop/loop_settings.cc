@@ -5,7 +5,22 @@
 namespace hgi::loop {
 
 LoopSettings::LoopSettings() {
-  // Chosen on the training renders (docs/LOOPS.md, "Choosing the defaults").
+  // Chosen on the training renders (a two-lap block with a 2 m lateral offset, seed 1004, and
+  // the KITTI 07 trajectory in the world of seed 2001; docs/LOOPS.md, "Choosing the defaults").
+  // Temporal window: 17 stored frames, the ground truth's 50-frame gap in HGI frames (a
+  // candidate nearer in time can never be a true loop); 10 let the salient mode match the
+  // street just driven.
+  setTemporalWindow(kTemporalWindow);
+  // Storage: stopped frames scored 0.726-0.829 against the last stored one, moving frames
+  // 0.646-0.721 (raw L1 scores, k07s2001): 0.72 keeps a stopped camera out of the database.
+  setStorageThreshold(kStorageThreshold);
+  // Raw L1 scores (constant normaliser 1): the best PR curves of the three normalisers
+  // (previous-frame: best F1 0.946, running quantile: 0.38, raw: 0.993 on the block loop).
+  // With raw scores s stays in 0.6-0.8, so the paper's 0.82 accepts nothing: the thresholds
+  // are the lowest at which the pooled precision of the training renders is at least 95%.
+  hgi.fusion.threshold = kHgiThreshold;
+  geometric.threshold = kSingleModelThreshold;
+  salient.threshold = kSingleModelThreshold;
 }
 
 void LoopSettings::setTemporalWindow(std::size_t window) {

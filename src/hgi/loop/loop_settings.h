@@ -13,6 +13,12 @@
 namespace hgi::loop {
 
 struct LoopSettings {
+  // Defaults measured on the training renders (docs/LOOPS.md, "Choosing the defaults").
+  static constexpr std::size_t kTemporalWindow = 17;   ///< stored frames (50 frames / 3)
+  static constexpr double kStorageThreshold = 0.72;    ///< fused similarity to the last stored
+  static constexpr double kHgiThreshold = 0.655;       ///< s_th on raw L1 scores
+  static constexpr double kSingleModelThreshold = 0.66;  ///< F(d) of geometric / salient
+
   OrbLoopSettings orb;
   BowLoopSettings geometric;
   BowLoopSettings salient;

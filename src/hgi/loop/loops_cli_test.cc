@@ -62,12 +62,15 @@ class LoopsCommand : public ::testing::Test {
     delete dir_;
     dir_ = nullptr;
   }
-  static std::string Run(const std::string& out_dir, std::string* output) {
+  // The thresholds are raw-score thresholds of the default vocabularies; the test's small
+  // vocabularies score higher, so the first run accepts nothing (threshold 1) and measures
+  // the ranking, and the second uses the threshold that ranking gives.
+  static std::string Run(const std::string& out_dir, double hgi_threshold, std::string* output) {
     const fs::path root = dir_->path();
     return std::to_string(testing::RunHgiSlam(
         "loops " + (root / "loop" / "sequences" / "00").string() + " --mode all --settings " +
             (root / "fallback.yaml").string() + " --vocab " + (root / "vocab").string() +
-            " --out " + out_dir, output));
+            " --hgi-threshold " + std::to_string(hgi_threshold) + " --out " + out_dir, output));
   }
   static testing::TempDir* dir_;
 };
@@ -76,7 +79,7 @@ testing::TempDir* LoopsCommand::dir_ = nullptr;
 TEST_F(LoopsCommand, WritesDetectionsAndEvaluatesThemAgainstGroundTruth) {
   const fs::path out = dir_->path() / "out";
   std::string output;
-  ASSERT_EQ(Run(out.string(), &output), "0") << output;
+  ASSERT_EQ(Run(out.string(), 1.0, &output), "0") << output;
   for (const char* mode : {"orb", "geometric", "salient", "hgi"}) {
     EXPECT_EQ(FirstLine(out / mode / "loops.csv"), "query_frame,match_frame,score") << mode;
     EXPECT_EQ(FirstLine(out / mode / "queries.csv").rfind("query_frame,match_frame,score,", 0), 0u);
@@ -111,31 +114,33 @@ TEST_F(LoopsCommand, WritesDetectionsAndEvaluatesThemAgainstGroundTruth) {
     ++true_before_first_false;
   EXPECT_GE(true_before_first_false, loop_queries * 8 / 10)
       << true_before_first_false << " of " << loop_queries;
-  // The accepted loops are the candidates above the threshold.
+  // The command's evaluation agrees.
   const auto summary = nlohmann::json::parse(ReadAll(out / "evaluation.json"));
-  const double threshold = summary["settings"]["hgi"]["threshold"].get<double>();
+  const auto& hgi = summary["evaluation"]["hgi"]["travel_rule"];
+  EXPECT_EQ(hgi["at_threshold"]["true_positives"].get<std::size_t>(), 0u);
+  EXPECT_EQ(hgi["at_threshold"]["positives"].get<std::size_t>(), loop_queries);
+  EXPECT_NEAR(hgi["max_recall_at_100_precision"].get<double>(),
+              double(true_before_first_false) / double(loop_queries), 1e-9);
+  EXPECT_GT(summary["timing"]["hgi_total_per_triple"]["mean_ms"].get<double>(), 0);
+
+  // A second run at the threshold of 100% precision reads the bags of words back; its
+  // accepted loops are above the threshold and true revisits, and most of the lap is found
+  // (closing a frame keeps later queries from matching it again, so not all of it).
+  const double threshold = hgi["threshold_at_max_recall"].get<double>() - 1e-6;
+  std::string again;
+  ASSERT_EQ(Run(out.string(), threshold, &again), "0") << again;
+  EXPECT_NE(again.find("loop_words.bin"), std::string::npos) << again;
   const auto loops = eval::ReadLoopDetections((out / "hgi" / "loops.csv").string());
   std::size_t true_loops = 0;
   for (const auto& l : loops) {
     EXPECT_GT(l.score, threshold);
     true_loops += gt.IsLoopPair(l.query, l.match);
   }
-
-  // The command's evaluation agrees.
-  const auto& hgi = summary["evaluation"]["hgi"]["travel_rule"];
-  EXPECT_EQ(hgi["at_threshold"]["true_positives"].get<std::size_t>(), true_loops);
-  EXPECT_EQ(hgi["at_threshold"]["positives"].get<std::size_t>(), loop_queries);
-  EXPECT_NEAR(hgi["max_recall_at_100_precision"].get<double>(),
-              double(true_before_first_false) / double(loop_queries), 1e-9);
-  EXPECT_GT(summary["timing"]["hgi_total_per_triple"]["mean_ms"].get<double>(), 0);
-
-  // A second run reads the bags of words back and decides the same.
-  std::string again;
-  ASSERT_EQ(Run(out.string(), &again), "0") << again;
-  EXPECT_NE(again.find("loop_words.bin"), std::string::npos) << again;
-  const auto loops_again = eval::ReadLoopDetections((out / "hgi" / "loops.csv").string());
-  ASSERT_EQ(loops_again.size(), loops.size());
-  for (std::size_t i = 0; i < loops.size(); ++i) EXPECT_EQ(loops_again[i].match, loops[i].match);
+  EXPECT_EQ(true_loops, loops.size());
+  EXPECT_GE(true_loops, loop_queries / 2) << true_loops << " of " << loop_queries;
+  const auto second = nlohmann::json::parse(ReadAll(out / "evaluation.json"));
+  EXPECT_EQ(second["evaluation"]["hgi"]["travel_rule"]["at_threshold"]["true_positives"].get<std::size_t>(),
+            true_loops);
 }
 
 TEST_F(LoopsCommand, BadInputGivesOneLineAndExitCode2) {

@@ -29,11 +29,13 @@ struct OrbLoopSettings {
   std::size_t group_neighbours = 10;    ///< GetBestCovisibilityKeyFrames(10): 5 stored on each side
   bool use_min_neighbour_score = true;  ///< DetectLoop's minScore over the connected keyframes
   int consistency = 3;                  ///< mnCovisibilityConsistencyTh (ORB-SLAM2: 3)
-  /// Raw score a consistent candidate must exceed (ORB-SLAM2 has none, it verifies with Sim3;
-  /// the default is chosen by the PR curve on training renders, docs/LOOPS.md).
-  double threshold = 0.0;
-  /// Raw ORB score to the last stored frame at and above which a query is not stored.
-  double storage_threshold = 1.0;
+  /// Raw score a consistent candidate must exceed. ORB-SLAM2 has none (it verifies with Sim3);
+  /// 0.02 is the best pooled F1 on the training renders, where no threshold reached 95%
+  /// precision (docs/LOOPS.md).
+  double threshold = 0.02;
+  /// Raw ORB score to the last stored frame at and above which a query is not stored: stopped
+  /// frames scored 0.080-0.235 on the training render k07s2001, moving ones 0.023-0.079.
+  double storage_threshold = 0.08;
   GatingSettings gating;
 };
 
