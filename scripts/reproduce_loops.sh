@@ -43,6 +43,7 @@ run_loops() {  # input, name, output folder; the process CPU time goes to OUT/NN
 }
 
 tables=()
+gap_tables=()
 for s in "${sequences[@]}"; do
   if [ -n "${KITTI:-}" ]; then
     input="$KITTI/sequences/$s"
@@ -56,12 +57,16 @@ for s in "${sequences[@]}"; do
   fi
   run_loops "$input" "KITTI $s" "$out/$s"
   tables+=("$out/$s/table.md")
+  gap_tables+=("$out/$s/table_frame_gap_only.md")
   cp "$out/$s/pr_curves.png" "$docs/images/loops/kitti$s-pr.png"
 done
 for e in ${EUROC:-}; do
   name=$(basename "$e")
   run_loops "$e" "EuRoC $name" "$out/euroc-$name"
-  [ -f "$out/euroc-$name/table.md" ] && tables+=("$out/euroc-$name/table.md")
+  if [ -f "$out/euroc-$name/table.md" ]; then
+    tables+=("$out/euroc-$name/table.md")
+    gap_tables+=("$out/euroc-$name/table_frame_gap_only.md")
+  fi
 done
 
 {
@@ -72,5 +77,10 @@ done
   echo
   head -n 2 "${tables[0]}"
   for t in "${tables[@]}"; do sed -n '3,$p' "$t"; done
+  echo
+  echo "The same detections under the literature's frame-gap-only rule (6 m, more than 50 frames):"
+  echo
+  head -n 2 "${gap_tables[0]}"
+  for t in "${gap_tables[@]}"; do sed -n '3,$p' "$t"; done
 } >"$docs/LOOPS_TABLE.md"
 echo "wrote $docs/LOOPS_TABLE.md"

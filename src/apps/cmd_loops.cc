@@ -250,8 +250,9 @@ void RunLoopsCommand(const LoopsOptions& o) {
     summary["evaluation"] = modes_json;
     report::SavePrCurves((fs::path(o.out) / "pr_curves.png").string(), curves,
                          name + ": loop detection PR (" + o.rule.Describe() + ")");
-    std::ofstream table(fs::path(o.out) / "table.md");
-    table << MarkdownTable(name, evaluations);
+    std::ofstream(fs::path(o.out) / "table.md") << MarkdownTable(name, evaluations);
+    std::ofstream(fs::path(o.out) / "table_frame_gap_only.md")
+        << MarkdownTable(name, evaluations, true);
   } else {
     std::printf("  no ground truth: detections written, nothing evaluated\n");
   }

@@ -146,28 +146,32 @@ std::vector<eval::LoopDetection> DetectionsOf(const std::vector<loop::LoopQuery>
   return out;
 }
 
-std::string MarkdownTable(const std::string& sequence, const std::vector<ModeEvaluation>& evs) {
-  std::string header = "| sequence | loop queries |", rule = "| --- | --- |", row;
+std::string MarkdownTable(const std::string& sequence, const std::vector<ModeEvaluation>& evs,
+                          bool frame_gap_only) {
+  const auto rule = [&](const ModeEvaluation& e) -> const eval::LoopEvaluation& {
+    return frame_gap_only ? e.gap_only : e.travel;
+  };
+  std::string header = "| sequence | loop queries |", separator = "| --- | --- |", row;
   char buf[96];
   std::snprintf(buf, sizeof(buf), "| %s | %zu |", sequence.c_str(),
-                evs.empty() ? std::size_t{0} : evs.front().travel.at_threshold.positives);
+                evs.empty() ? std::size_t{0} : rule(evs.front()).at_threshold.positives);
   row = buf;
   for (const auto& e : evs) {
     const std::string m = loop::ToString(e.mode);
     header += " " + m + " P | " + m + " R |";
-    rule += " --- | --- |";
-    const auto& p = e.travel.at_threshold;
+    separator += " --- | --- |";
+    const auto& p = rule(e).at_threshold;
     std::snprintf(buf, sizeof(buf), " %.1f | %.1f |", 100 * p.precision, 100 * p.recall);
     row += buf;
   }
   for (const auto& e : evs) {
     if (e.mode != loop::LoopMode::kHgi) continue;
     header += " hgi max R at 100% P |";
-    rule += " --- |";
-    std::snprintf(buf, sizeof(buf), " %.1f |", 100 * e.travel.max_recall_at_full_precision);
+    separator += " --- |";
+    std::snprintf(buf, sizeof(buf), " %.1f |", 100 * rule(e).max_recall_at_full_precision);
     row += buf;
   }
-  return header + "\n" + rule + "\n" + row + "\n";
+  return header + "\n" + separator + "\n" + row + "\n";
 }
 
 }  // namespace hgi::apps

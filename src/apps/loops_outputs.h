@@ -46,7 +46,8 @@ struct ModeEvaluation {
 };
 
 /// The paper's Table I-II layout for one sequence: precision and recall per mode, and HGI's
-/// maximum recall at 100% precision.
-std::string MarkdownTable(const std::string& sequence, const std::vector<ModeEvaluation>& evaluations);
+/// maximum recall at 100% precision, under the travel rule or the frame-gap-only rule.
+std::string MarkdownTable(const std::string& sequence, const std::vector<ModeEvaluation>& evaluations,
+                          bool frame_gap_only = false);
 
 }  // namespace hgi::apps
