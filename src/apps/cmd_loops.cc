@@ -123,11 +123,13 @@ std::vector<loop::LoopWordsRecord> ComputeWords(const LoopsOptions& o, io::Frame
               "; vocabularies: " + vocabularies.description;
   const std::size_t frames =
       o.max_frames ? std::min(o.max_frames, source.size()) : source.size();
+  // What made the cached words (a file made otherwise is not used): sequence, frames,
+  // backends, width and the vocabulary files.
   const std::string key = "frames " + std::to_string(frames) + " of " + source.path() + "; " +
                           geometric_name + " width " + std::to_string(hs.superpoint.width) +
                           "; " + saliency.backend->name() + "; orb " +
-                          std::to_string(FileSize(o.orb_vocab.empty() ? o.vocab_dir + "/orb.hgivoc" : o.orb_vocab)) +
-                          "; " + vocabularies.description;
+                          std::to_string(FileSize(vocabularies.files.front())) + "; " +
+                          vocabularies.description;
   const std::string cache = (fs::path(o.out) / "loop_words.bin").string();
   if (!o.no_cache) {
     if (auto records = loop::ReadLoopWordsFile(cache, key)) {
@@ -249,7 +251,7 @@ void RunLoopsCommand(const LoopsOptions& o) {
     summary["rule"] = report::ToJson(o.rule);
     summary["evaluation"] = modes_json;
     report::SavePrCurves((fs::path(o.out) / "pr_curves.png").string(), curves,
-                         name + ": loop detection PR (" + o.rule.Describe() + ")");
+                         name + ": loop detection PR");
     std::ofstream(fs::path(o.out) / "table.md") << MarkdownTable(name, evaluations);
     std::ofstream(fs::path(o.out) / "table_frame_gap_only.md")
         << MarkdownTable(name, evaluations, true);

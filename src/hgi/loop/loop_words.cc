@@ -46,6 +46,7 @@ LoopVocabularies LoadLoopVocabularies(const std::string& folder, const std::stri
   v.salient =
       std::make_shared<bow::SalientVocabulary>(bow::LoadVocabulary<bow::ByteDescriptor128>(salient));
   v.description = "orb " + orb + ", geometric " + geometric + ", salient " + salient;
+  v.files = {orb, geometric, salient};
   return v;
 }
 

@@ -27,7 +27,8 @@ struct LoopVocabularies {
   std::shared_ptr<const bow::OrbVocabulary> orb;
   std::shared_ptr<const GeometricVocabulary> geometric;
   std::shared_ptr<const bow::SalientVocabulary> salient;
-  std::string description;  ///< the files they came from
+  std::string description;         ///< the files they came from
+  std::vector<std::string> files;  ///< orb, geometric, salient
 };
 
 /// Loads orb.hgivoc, superpoint.hgivoc or sift.hgivoc (whichever `geometric_backend` needs:
