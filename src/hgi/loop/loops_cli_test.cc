@@ -143,16 +143,21 @@ TEST_F(LoopsCommand, WritesDetectionsAndEvaluatesThemAgainstGroundTruth) {
             true_loops);
 }
 
-TEST_F(LoopsCommand, BadInputGivesOneLineAndExitCode2) {
+TEST(LoopsCommandInput, BadInputGivesOneLineAndExitCode2) {
+  testing::TempDir dir;
   std::string out;
-  EXPECT_EQ(testing::RunHgiSlam("loops /nonexistent/seq --out " + dir_->file("bad"), &out), 2);
+  ASSERT_EQ(testing::RunHgiSlam("sim --shape loop --frames 6 --scale 0.25 --out " + dir.file("seq"), &out), 0)
+      << out;
+  EXPECT_EQ(testing::RunHgiSlam("loops /nonexistent/seq --out " + dir.file("bad"), &out), 2);
   EXPECT_NE(out.find("/nonexistent/seq"), std::string::npos) << out;
   EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << out;
-  const std::string seq = (dir_->path() / "loop" / "sequences" / "00").string();
-  EXPECT_EQ(testing::RunHgiSlam("loops " + seq + " --mode fancy --out " + dir_->file("bad"), &out), 2);
+  const std::string seq = (dir.path() / "seq" / "sequences" / "00").string();
+  EXPECT_EQ(testing::RunHgiSlam("loops " + seq + " --mode fancy --out " + dir.file("bad"), &out), 2);
   EXPECT_NE(out.find("fancy"), std::string::npos) << out;
+  std::ofstream(dir.file("fallback.yaml")) << "%YAML:1.0\nHGI.SuperPoint.backend: sift\n"
+                                              "HGI.Saliency.backend: spectral\n";
   EXPECT_EQ(testing::RunHgiSlam("loops " + seq + " --vocab /nonexistent --settings " +
-                                    dir_->file("fallback.yaml") + " --out " + dir_->file("bad"), &out), 2);
+                                    dir.file("fallback.yaml") + " --out " + dir.file("bad"), &out), 2);
   EXPECT_NE(out.find("/nonexistent/orb.hgivoc"), std::string::npos) << out;
 }
 
