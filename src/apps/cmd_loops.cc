@@ -111,7 +111,10 @@ std::vector<loop::LoopWordsRecord> ComputeWords(const LoopsOptions& o, io::Frame
                                                 const io::Settings& settings, std::string* backends,
                                                 loop::LoopVocabularies* vocabularies_out) {
   feature::HgiFeatureSettings hs = feature::HgiFeatureSettings::FromSettings(settings);
-  if (o.width >= 0) hs.superpoint.width = o.width;
+  if (o.width >= 0)
+    hs.superpoint.width = o.width;
+  else if (settings.getInt("HGI.SuperPoint.width", -1) < 0)
+    hs.superpoint.width = loop::LoopSettings::kSuperPointWidth;
   hs.validate("--width");
   auto geometric = feature::CreateGeometricExtractor(hs, o.models);
   auto saliency = feature::CreateSaliencyModel(hs, o.models);
@@ -281,7 +284,8 @@ void RegisterLoopsCommand(CLI::App& app) {
   cmd->add_option("--models", o->models.models_dir, "Folder with the ONNX models");
   cmd->add_option("--superpoint", o->models.superpoint_model, "SuperPoint ONNX file");
   cmd->add_option("--saliency", o->models.saliency_model, "Saliency ONNX file");
-  cmd->add_option("--width", o->width, "SuperPoint working width (multiple of 8, 0: native)");
+  cmd->add_option("--width", o->width,
+                  "SuperPoint working width (multiple of 8, 0: native; default 320)");
   cmd->add_option("--max-frames", o->max_frames, "Only the first N frames (0: all)");
   cmd->add_flag("--no-cache", o->no_cache, "Recompute features even if DIR/loop_words.bin fits");
   cmd->add_option("--radius", o->rule.radius, "Ground truth: largest revisit distance, m")

@@ -18,6 +18,9 @@ struct LoopSettings {
   static constexpr double kStorageThreshold = 0.72;    ///< fused similarity to the last stored
   static constexpr double kHgiThreshold = 0.655;       ///< s_th on raw L1 scores
   static constexpr double kSingleModelThreshold = 0.66;  ///< F(d) of geometric / salient
+  /// SuperPoint working width of loop detection when neither --width nor the settings file's
+  /// HGI.SuperPoint.width says otherwise (the time/PR trade-off of docs/LOOPS.md).
+  static constexpr int kSuperPointWidth = 320;
 
   OrbLoopSettings orb;
   BowLoopSettings geometric;
