@@ -5,7 +5,9 @@
 // Descriptors use the learned 256-pair pattern of the ORB paper (computed through OpenCV's
 // ORB on our keypoints), so ORB-SLAM2 vocabularies such as ORBvoc.txt apply unchanged.
 
+#include <cstdint>
 #include <memory>
+#include <mutex>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -51,6 +53,9 @@ class OrbExtractor {
   std::vector<int> features_per_level_;
   std::vector<int> umax_;  ///< half-widths of the circular orientation patch per row
   cv::Ptr<cv::ORB> descriptor_;
+  static constexpr std::uint64_t kNoiseSeed = 12345;
+  mutable std::mutex noise_mutex_;          ///< guards noise_rng_ (settings.position_noise)
+  mutable cv::RNG noise_rng_{kNoiseSeed};
 };
 
 /// Keeps at most `count` corners spread over the region by recursive quadtree splits, the

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -99,6 +101,30 @@ TEST(OrbExtractor, OrientationTurnsWithTheImage) {
       down, {49, 50}, {15, 15, 15, 15, 14, 14, 14, 13, 13, 12, 11, 10, 9, 8, 6, 3});
   EXPECT_NEAR(right, 0.0f, 2.0f);
   EXPECT_NEAR(below, 90.0f, 2.0f);
+}
+
+TEST(OrbExtractor, PositionNoiseIsZeroMeanWithTheLevelScaledSigma) {
+  const cv::Mat img = TexturedImage({640, 480}, 5);
+  const OrbFeatures clean = OrbExtractor().extract(img);
+  OrbSettings noisy_settings;
+  noisy_settings.position_noise = 0.5;
+  const OrbFeatures noisy = OrbExtractor(noisy_settings).extract(img);
+  ASSERT_EQ(clean.keypoints.size(), noisy.keypoints.size());
+  ASSERT_GT(clean.keypoints.size(), 500u);
+  // The same corners in the same order, moved by noise of 0.5 px times 1.2^level.
+  double sum = 0, sum2 = 0;
+  for (std::size_t i = 0; i < clean.keypoints.size(); ++i) {
+    ASSERT_EQ(clean.keypoints[i].octave, noisy.keypoints[i].octave);
+    const double s = 0.5 * std::pow(1.2, clean.keypoints[i].octave);
+    const double dx = (noisy.keypoints[i].pt.x - clean.keypoints[i].pt.x) / s;
+    sum += dx;
+    sum2 += dx * dx;
+  }
+  const double n = static_cast<double>(clean.keypoints.size());
+  EXPECT_NEAR(sum / n, 0.0, 4.0 / std::sqrt(n));  // mean within 4 standard errors
+  EXPECT_NEAR(std::sqrt(sum2 / n), 1.0, 0.1);
+  EXPECT_EQ(cv::norm(clean.descriptors, noisy.descriptors, cv::NORM_HAMMING), 0)
+      << "descriptors are computed before the noise";
 }
 
 TEST(DistributeQuadtree, KeepsStrongestAndSpreadsOut) {

@@ -11,7 +11,9 @@ OrbSettings OrbSettings::FromSettings(const io::Settings& s) {
   o.num_levels = s.getInt("ORBextractor.nLevels", o.num_levels);
   o.initial_fast_threshold = s.getInt("ORBextractor.iniThFAST", o.initial_fast_threshold);
   o.min_fast_threshold = s.getInt("ORBextractor.minThFAST", o.min_fast_threshold);
+  o.position_noise = s.getDouble("ORBextractor.positionNoise", o.position_noise);
   if (o.num_features <= 0) throw InputError(s.path(), "ORBextractor.nFeatures must be positive");
+  if (o.position_noise < 0) throw InputError(s.path(), "ORBextractor.positionNoise must be >= 0");
   if (o.scale_factor <= 1.0) throw InputError(s.path(), "ORBextractor.scaleFactor must be above 1");
   if (o.num_levels <= 0) throw InputError(s.path(), "ORBextractor.nLevels must be positive");
   if (o.min_fast_threshold <= 0 || o.initial_fast_threshold < o.min_fast_threshold)

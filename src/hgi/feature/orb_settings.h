@@ -11,6 +11,10 @@ struct OrbSettings {
   int num_levels = 8;          ///< ORBextractor.nLevels
   int initial_fast_threshold = 20;  ///< ORBextractor.iniThFAST
   int min_fast_threshold = 7;       ///< ORBextractor.minThFAST
+  /// Diagnostic only: Gaussian noise of this sigma (level-0 pixels, times the level's scale)
+  /// added to every keypoint position, from a fixed seed; measures how the map's scale
+  /// depends on keypoint noise (docs/SLAM.md). ORBextractor.positionNoise; 0 = none.
+  double position_noise = 0.0;
 
   static OrbSettings FromSettings(const io::Settings& s);
 };

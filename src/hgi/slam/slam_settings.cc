@@ -1,5 +1,7 @@
 #include "hgi/slam/slam_settings.h"
 
+#include "hgi/util/error.h"
+
 namespace hgi::slam {
 
 SlamSettings SlamSettings::FromSettings(const io::Settings& s) {
@@ -15,6 +17,9 @@ SlamSettings SlamSettings::FromSettings(const io::Settings& s) {
   o.place = DescriptorPlaceSettings::FromSettings(s);
   o.bow = BowPlaceSettings::FromSettings(s);
   o.fps = io::FpsFromSettings(s).value_or(0.0);
+  o.image_upsample = s.getInt("System.imageUpsample", o.image_upsample);
+  if (o.image_upsample < 1)
+    throw InputError(s.path(), "System.imageUpsample must be a whole factor of at least 1");
   return o;
 }
 

@@ -27,6 +27,12 @@ struct SlamSettings {
   DescriptorPlaceSettings place;
   BowPlaceSettings bow;
   double fps = 0;  ///< Camera.fps; 0 = unknown
+  /// Frames are enlarged by this factor (bilinear, pixel centres kept) before feature
+  /// extraction, the camera with them; poses are unchanged. FAST positions are whole pixels
+  /// of each pyramid level, and on small images (the half-resolution KITTI renders) that
+  /// quantisation alone makes the map's scale shrink (docs/SLAM.md, "Scale drift").
+  /// System.imageUpsample; 1 = off, as ORB-SLAM2.
+  int image_upsample = 1;
 
   static SlamSettings FromSettings(const io::Settings& s);
 };

@@ -2,6 +2,8 @@
 
 #include <mutex>
 
+#include <opencv2/imgproc.hpp>
+
 #include "hgi/slam/data/keyframe.h"
 #include "hgi/slam/data/map.h"
 #include "hgi/slam/mapping/local_mapping.h"
@@ -21,7 +23,10 @@ System::System(const geometry::PinholeCamera& camera, const SlamSettings& slam_s
       [database](const std::shared_ptr<KeyFrame>& kf) { database->erase(kf); });
   mapping_ = std::make_unique<LocalMapping>(settings.mapping, settings.matcher,
                                             settings.bundle_adjustment, *map_, *place_);
-  tracking_ = std::make_unique<Tracking>(camera, settings, *map_, *place_, *mapping_);
+  upsample_ = settings.image_upsample;
+  tracking_ = std::make_unique<Tracking>(
+      upsample_ > 1 ? camera.scaled(static_cast<double>(upsample_)) : camera, settings, *map_,
+      *place_, *mapping_);
   if (!options_.sequential) mapping_->startThread();
 }
 
@@ -32,7 +37,16 @@ System::~System() {
 }
 
 FrameRecord System::track(const cv::Mat& gray, double timestamp) {
-  FrameRecord record = tracking_->track(gray, timestamp);
+  FrameRecord record;
+  if (upsample_ > 1) {
+    // A new buffer per frame: tracking may keep a (shallow) reference to the image.
+    cv::Mat upsampled;
+    cv::resize(gray, upsampled, cv::Size(gray.cols * upsample_, gray.rows * upsample_), 0, 0,
+               cv::INTER_LINEAR);
+    record = tracking_->track(upsampled, timestamp);
+  } else {
+    record = tracking_->track(gray, timestamp);
+  }
   if (options_.sequential) mapping_->processQueued();
   return record;
 }

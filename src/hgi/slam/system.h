@@ -61,6 +61,7 @@ class System {
 
  private:
   SystemOptions options_;
+  int upsample_ = 1;  ///< SlamSettings::image_upsample
   std::unique_ptr<PlaceRecognizer> place_;
   std::unique_ptr<Map> map_;
   std::unique_ptr<LocalMapping> mapping_;

@@ -21,11 +21,12 @@ struct RunResult {
 };
 
 // Frame i of the run shows ground-truth pose truth[i] (a black image when the pose is null).
-RunResult RunSystem(const std::vector<std::optional<geometry::SE3>>& truth, bool sequential) {
+RunResult RunSystem(const std::vector<std::optional<geometry::SE3>>& truth, bool sequential,
+                    const geometry::PinholeCamera& cam = testing::TestCamera(),
+                    const SlamSettings& settings = {}) {
   static const testing::BoxWorld world;
-  const auto cam = testing::TestCamera();
   RunResult out;
-  System system(cam, SlamSettings{}, SystemOptions{sequential});
+  System system(cam, settings, SystemOptions{sequential});
   for (std::size_t i = 0; i < truth.size(); ++i) {
     const cv::Mat image = truth[i] ? world.render(cam, *truth[i])
                                    : cv::Mat(cam.height, cam.width, CV_8U, cv::Scalar(0));
@@ -101,6 +102,17 @@ TEST(System, RelocalisesAfterADroppedStretchOfFrames) {
   for (std::size_t i = 85; i < r.records.size(); ++i)
     lost_after_gap += r.records[i].state != TrackingState::kOk;
   EXPECT_LE(lost_after_gap, 2) << "relocalisation should succeed on the first frames back";
+  EXPECT_LT(r.ate, 0.01 * r.length);
+}
+
+TEST(System, UpsampledFramesAreTrackedInTheInputCamera) {
+  // Small frames enlarged twice before extraction: the camera is scaled with them inside, and
+  // the poses come out in the input camera's world unchanged.
+  SlamSettings settings;
+  settings.image_upsample = 2;
+  const RunResult r = RunSystem(Forward(60), true, testing::TestCamera(320, 240), settings);
+  EXPECT_GT(r.tracked, 45);
+  EXPECT_EQ(r.lost, 0);
   EXPECT_LT(r.ate, 0.01 * r.length);
 }
 
