@@ -253,14 +253,14 @@ OrbFeatures OrbExtractor::extract(const cv::Mat& gray) const {
   }
   if (settings_.position_noise > 0) {
     // Diagnostic: zero-mean noise of the given level-0 sigma, scaled with the level.
-    std::lock_guard lock(noise_mutex_);
+    std::lock_guard lock(noise_.mutex);
     for (auto& k : out.keypoints) {
       const double sigma =
           settings_.position_noise * scale_factors_[static_cast<std::size_t>(k.octave)];
       // Kept inside the image: the frame's feature grid needs it.
-      k.pt.x = std::clamp(k.pt.x + static_cast<float>(noise_rng_.gaussian(sigma)), 0.f,
+      k.pt.x = std::clamp(k.pt.x + static_cast<float>(noise_.rng.gaussian(sigma)), 0.f,
                           static_cast<float>(gray.cols - 1));
-      k.pt.y = std::clamp(k.pt.y + static_cast<float>(noise_rng_.gaussian(sigma)), 0.f,
+      k.pt.y = std::clamp(k.pt.y + static_cast<float>(noise_.rng.gaussian(sigma)), 0.f,
                           static_cast<float>(gray.rows - 1));
     }
   }

@@ -53,9 +53,28 @@ class OrbExtractor {
   std::vector<int> features_per_level_;
   std::vector<int> umax_;  ///< half-widths of the circular orientation patch per row
   cv::Ptr<cv::ORB> descriptor_;
-  static constexpr std::uint64_t kNoiseSeed = 12345;
-  mutable std::mutex noise_mutex_;          ///< guards noise_rng_ (settings.position_noise)
-  mutable cv::RNG noise_rng_{kNoiseSeed};
+  /// The diagnostic position noise's generator behind its own mutex; copies and moves take
+  /// the generator's state and a fresh mutex, so the extractor stays a value type.
+  struct NoiseSource {
+    static constexpr std::uint64_t kSeed = 12345;
+    NoiseSource() = default;
+    NoiseSource(const NoiseSource& other) : rng(other.state()) {}
+    NoiseSource& operator=(const NoiseSource& other) {
+      if (this != &other) {
+        const cv::RNG copied = other.state();
+        std::lock_guard lock(mutex);
+        rng = copied;
+      }
+      return *this;
+    }
+    cv::RNG state() const {
+      std::lock_guard lock(mutex);
+      return rng;
+    }
+    mutable std::mutex mutex;  ///< guards rng (settings.position_noise)
+    cv::RNG rng{kSeed};
+  };
+  mutable NoiseSource noise_;
 };
 
 /// Keeps at most `count` corners spread over the region by recursive quadtree splits, the
