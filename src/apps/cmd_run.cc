@@ -14,6 +14,8 @@
 #include "apps/run_outputs.h"
 #include "apps/sequence_options.h"
 #include "hgi/bow/vocabulary_io.h"
+#include "hgi/slam/closing/loop_closing.h"
+#include "hgi/slam/closing/orb_loop_source.h"
 #include "hgi/slam/data/map.h"
 #include "hgi/slam/place/bow_place_recognizer.h"
 #include "hgi/slam/place/place_recognizer.h"
@@ -53,10 +55,13 @@ slam::SlamSettings LoadSettings(const RunOptions& o, io::FrameSource& source) {
 }
 
 void Run(const RunOptions& o) {
-  if (o.loop != "none")
-    throw InputError(
-        "", "--loop " + o.loop +
-                " is not available yet (loop closing comes with the next stage); use --loop none");
+  if (o.loop != "none" && o.loop != "orb")
+    throw InputError("", "--loop " + o.loop +
+                             " is not available yet (the HGI detectors come with the next "
+                             "stage); use --loop orb or --loop none");
+  if (o.loop == "orb" && o.vocabulary.empty())
+    throw InputError("", "--loop orb needs an ORB vocabulary: give one with --vocabulary FILE "
+                         "(bash scripts/train_vocabularies.sh trains build/vocabularies/orb.hgivoc)");
   auto source = OpenSequence(o.path, o.sequence);
   const auto camera = ResolveCamera(*source, o.sequence);
   if (!camera)
@@ -64,13 +69,18 @@ void Run(const RunOptions& o) {
   const slam::SlamSettings settings = LoadSettings(o, *source);
 
   std::unique_ptr<slam::PlaceRecognizer> place;
+  std::unique_ptr<slam::LoopCandidateSource> loop_source;
   if (!o.vocabulary.empty()) {
     auto vocabulary = std::make_shared<const bow::OrbVocabulary>(
         bow::LoadVocabulary<bow::BinaryDescriptor256>(o.vocabulary));
-    place = std::make_unique<slam::BowPlaceRecognizer>(vocabulary, settings.bow, settings.matcher);
+    auto bow_place =
+        std::make_unique<slam::BowPlaceRecognizer>(vocabulary, settings.bow, settings.matcher);
+    if (o.loop == "orb")
+      loop_source = std::make_unique<slam::OrbLoopSource>(*bow_place, settings.loop_closing.orb);
+    place = std::move(bow_place);
   }
   slam::System system(camera->camera, settings, slam::SystemOptions{o.sequential, o.live},
-                      std::move(place));
+                      std::move(place), std::move(loop_source));
   spdlog::info("{}: {} frames, {} ({}), place recognition: {}, {}", o.path, source->size(),
                camera->camera.describe(), camera->origin, system.place().name(),
                o.sequential ? "sequential" : "local mapping in its own thread");
@@ -116,6 +126,7 @@ void Run(const RunOptions& o) {
   summary.frames_in_sequence = source->size();
   summary.interrupted = g_interrupted;
   summary.sequential = o.sequential;
+  summary.loop_mode = o.loop;
   summary.wall_seconds = wall;
   summary.peak_memory_mb = PeakMemoryMb();
   const auto ate = WriteRunOutputs(o.out, system, records, *source, summary);
@@ -135,6 +146,17 @@ void Run(const RunOptions& o) {
   if (ate)
     std::printf("ATE (Sim(3)-aligned, %zu frames): rmse %.4f m = %.3f%% of %.1f m\n", ate->pairs,
                 ate->statistics.rmse, ate->percent(), ate->length_m);
+  if (const auto* closing = system.loopClosing()) {
+    const auto loops = closing->loops();
+    const auto c = closing->counts();
+    std::printf(
+        "loops (%s): %zu accepted of %d queries with candidates (%d candidates: %d few BoW "
+        "matches, %d RANSAC failed, %d few Sim(3) inliers, %d few projected matches); %d global "
+        "BA finished, %d interrupted\n",
+        closing->sourceName().c_str(), loops.size(), c.with_candidates, c.candidates,
+        c.few_bow_matches, c.ransac_failed, c.few_inliers, c.few_projected,
+        closing->globalBAsFinished(), closing->globalBAsInterrupted());
+  }
   std::printf("peak memory %.0f MB; outputs in %s\n", summary.peak_memory_mb, o.out.c_str());
   if (g_interrupted) std::printf("interrupted: wrote the %zu frames processed so far\n", done);
 }
@@ -150,7 +172,8 @@ void RegisterRunCommand(CLI::App& app) {
       ->required();
   AddSequenceOptions(cmd, &opts->sequence);
   cmd->add_option("--loop", opts->loop,
-                  "Loop closing: none (orb, geometric, salient, hgi come later)")
+                  "Loop closing: none, or orb (ORB bag of words, needs --vocabulary); geometric, "
+                  "salient, hgi come later")
       ->capture_default_str();
   cmd->add_option("--out", opts->out, "Output folder")->capture_default_str();
   cmd->add_option("--vocabulary", opts->vocabulary,

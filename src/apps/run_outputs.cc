@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "hgi/io/trajectory.h"
+#include "hgi/slam/closing/loop_closing.h"
 #include "hgi/slam/data/map.h"
 #include "hgi/slam/mapping/local_mapping.h"
 #include "hgi/slam/place/place_recognizer.h"
@@ -64,6 +65,31 @@ std::optional<AteReport> ComputeRunAte(const io::Trajectory& estimate, io::Frame
   } catch (const InputError& e) {
     spdlog::warn("no ATE: {}", e.what());
     return std::nullopt;
+  }
+}
+
+// Accepted loops; with per-frame ground truth also the true distance of each pair.
+void WriteLoops(const std::string& path, const std::vector<slam::LoopRecord>& loops,
+                io::FrameSource& source) {
+  std::ofstream out(path);
+  if (!out) throw InputError(path, "cannot write");
+  const auto& gt = source.groundTruth();
+  const bool with_gt = !gt.empty() && source.groundTruthFrames().size() == source.size() &&
+                       gt.poses.size() == source.size();
+  out << "query_keyframe,matched_keyframe,query_frame,matched_frame,query_timestamp,bow_matches,"
+         "sim3_inliers,projected_matches,scale,correction_ms,essential_graph_ms,essential_nodes,"
+         "essential_edges,ground_truth_distance_m\n";
+  for (const auto& l : loops) {
+    out << l.query_keyframe << ',' << l.matched_keyframe << ',' << l.query_frame << ','
+        << l.matched_frame << ',' << std::fixed << l.query_timestamp << ',' << l.bow_matches << ','
+        << l.sim3_inliers << ',' << l.projected_matches << ',' << l.scale << ','
+        << l.correction_ms << ',' << l.essential_graph_ms << ',' << l.essential_nodes << ','
+        << l.essential_edges << ',';
+    if (with_gt && l.query_frame < gt.poses.size() && l.matched_frame < gt.poses.size())
+      out << (gt.poses[l.query_frame].pose.translation() -
+              gt.poses[l.matched_frame].pose.translation())
+                 .norm();
+    out << '\n';
   }
 }
 
@@ -124,6 +150,15 @@ std::optional<AteReport> WriteRunOutputs(const std::string& dir, const slam::Sys
   timing["orb_extraction_cpu_per_frame"] = ToJson(tracking.orbTiming().summary());
   timing["local_mapping_thread_cpu_per_keyframe"] = ToJson(mapping.timing().summary());
   timing["local_bundle_adjustment_cpu"] = ToJson(mapping.bundleAdjustmentTiming().summary());
+  const slam::LoopClosing* closing = system.loopClosing();
+  if (closing) {
+    timing["loop_detection_cpu_per_keyframe"] = ToJson(closing->detectionTiming().summary());
+    timing["loop_verification_cpu_per_query"] = ToJson(closing->verificationTiming().summary());
+    timing["loop_correction_cpu"] = ToJson(closing->correctionTiming().summary());
+    timing["loop_essential_graph_cpu"] = ToJson(closing->essentialGraphTiming().summary());
+    timing["loop_global_ba_wall"] = ToJson(closing->globalBATiming().summary());
+    WriteLoops(file("loops.csv"), closing->loops(), source);
+  }
   timing["wall_seconds"] = summary.wall_seconds;
   timing["fps"] =
       summary.wall_seconds > 0 ? static_cast<double>(summary.frames) / summary.wall_seconds : 0.0;
@@ -135,7 +170,21 @@ std::optional<AteReport> WriteRunOutputs(const std::string& dir, const slam::Sys
   j["layout"] = summary.layout;
   j["calibration"] = summary.calibration;
   j["place_recognition"] = summary.place_recognition;
-  j["loop_mode"] = "none";
+  j["loop_mode"] = summary.loop_mode;
+  if (closing) {
+    const auto c = closing->counts();
+    j["loops"] = {{"accepted", closing->loops().size()},
+                  {"source", closing->sourceName()},
+                  {"queries", c.queries},
+                  {"queries_with_candidates", c.with_candidates},
+                  {"candidates", c.candidates},
+                  {"rejected_few_bow_matches", c.few_bow_matches},
+                  {"rejected_ransac", c.ransac_failed},
+                  {"rejected_few_sim3_inliers", c.few_inliers},
+                  {"rejected_few_projected_matches", c.few_projected},
+                  {"global_ba_finished", closing->globalBAsFinished()},
+                  {"global_ba_interrupted", closing->globalBAsInterrupted()}};
+  }
   j["sequential"] = summary.sequential;
   j["interrupted"] = summary.interrupted;
   j["frames_in_sequence"] = summary.frames_in_sequence;

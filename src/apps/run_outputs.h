@@ -14,6 +14,7 @@ namespace hgi::apps {
 
 struct RunSummary {
   std::string sequence, layout, calibration, place_recognition;
+  std::string loop_mode = "none";
   std::size_t frames = 0, frames_in_sequence = 0;
   bool interrupted = false, sequential = false;
   double wall_seconds = 0;

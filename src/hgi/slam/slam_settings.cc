@@ -14,6 +14,7 @@ SlamSettings SlamSettings::FromSettings(const io::Settings& s) {
   o.bundle_adjustment = BundleAdjustmentSettings::FromSettings(s);
   o.place = DescriptorPlaceSettings::FromSettings(s);
   o.bow = BowPlaceSettings::FromSettings(s);
+  o.loop_closing = LoopClosingSettings::FromSettings(s);
   o.fps = io::FpsFromSettings(s).value_or(0.0);
   return o;
 }

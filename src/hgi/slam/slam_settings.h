@@ -4,6 +4,7 @@
 
 #include "hgi/feature/orb_settings.h"
 #include "hgi/io/settings.h"
+#include "hgi/slam/closing/closing_settings.h"
 #include "hgi/slam/data/keyframe.h"
 #include "hgi/slam/init/initializer_settings.h"
 #include "hgi/slam/mapping/mapping_settings.h"
@@ -26,6 +27,7 @@ struct SlamSettings {
   BundleAdjustmentSettings bundle_adjustment;
   DescriptorPlaceSettings place;
   BowPlaceSettings bow;
+  LoopClosingSettings loop_closing;
   double fps = 0;  ///< Camera.fps; 0 = unknown
 
   static SlamSettings FromSettings(const io::Settings& s);

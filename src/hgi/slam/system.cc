@@ -2,6 +2,7 @@
 
 #include <mutex>
 
+#include "hgi/slam/closing/loop_closing.h"
 #include "hgi/slam/data/keyframe.h"
 #include "hgi/slam/data/map.h"
 #include "hgi/slam/mapping/local_mapping.h"
@@ -10,7 +11,8 @@
 namespace hgi::slam {
 
 System::System(const geometry::PinholeCamera& camera, const SlamSettings& slam_settings,
-               SystemOptions options, std::unique_ptr<PlaceRecognizer> place)
+               SystemOptions options, std::unique_ptr<PlaceRecognizer> place,
+               std::unique_ptr<LoopCandidateSource> loop_source)
     : options_(options), place_(std::move(place)), map_(std::make_unique<Map>()) {
   SlamSettings settings = slam_settings;
   settings.tracking.live = settings.mapping.live = options.live && !options.sequential;
@@ -22,6 +24,15 @@ System::System(const geometry::PinholeCamera& camera, const SlamSettings& slam_s
   mapping_ = std::make_unique<LocalMapping>(settings.mapping, settings.matcher,
                                             settings.bundle_adjustment, *map_, *place_);
   tracking_ = std::make_unique<Tracking>(camera, settings, *map_, *place_, *mapping_);
+  if (loop_source) {
+    loop_closing_ = std::make_unique<LoopClosing>(settings.loop_closing, settings.matcher,
+                                                  settings.bundle_adjustment, *map_, *place_,
+                                                  *mapping_, std::move(loop_source));
+    LoopClosing* closing = loop_closing_.get();
+    mapping_->setKeyFrameListener(
+        [closing](const std::shared_ptr<KeyFrame>& kf) { closing->insertKeyFrame(kf); });
+    if (!options_.sequential) loop_closing_->startThread();
+  }
   if (!options_.sequential) mapping_->startThread();
 }
 
@@ -33,7 +44,10 @@ System::~System() {
 
 FrameRecord System::track(const cv::Mat& gray, double timestamp) {
   FrameRecord record = tracking_->track(gray, timestamp);
-  if (options_.sequential) mapping_->processQueued();
+  if (options_.sequential) {
+    mapping_->processQueued();
+    if (loop_closing_) loop_closing_->processQueued();
+  }
   return record;
 }
 
@@ -42,6 +56,10 @@ void System::shutdown() {
   shut_down_ = true;
   mapping_->stopThread();
   mapping_->processQueued();
+  if (loop_closing_) {
+    loop_closing_->stopThread();
+    loop_closing_->processQueued();
+  }
 }
 
 std::vector<TrajectoryPoint> System::frameTrajectory() const {

@@ -9,12 +9,14 @@
 #include <opencv2/core.hpp>
 
 #include "hgi/geometry/camera.h"
+#include "hgi/slam/closing/loop_candidate_source.h"
 #include "hgi/slam/slam_settings.h"
 #include "hgi/slam/track/tracking.h"
 
 namespace hgi::slam {
 
 class LocalMapping;
+class LoopClosing;
 class Map;
 class PlaceRecognizer;
 
@@ -35,9 +37,11 @@ struct TrajectoryPoint {
 
 class System {
  public:
-  /// `place` defaults to the exhaustive descriptor stand-in.
+  /// `place` defaults to the exhaustive descriptor stand-in. With a `loop_source` keyframes
+  /// go on to loop closing (in its own thread, or in lockstep when sequential).
   System(const geometry::PinholeCamera& camera, const SlamSettings& settings,
-         SystemOptions options = {}, std::unique_ptr<PlaceRecognizer> place = nullptr);
+         SystemOptions options = {}, std::unique_ptr<PlaceRecognizer> place = nullptr,
+         std::unique_ptr<LoopCandidateSource> loop_source = nullptr);
   ~System();
   System(const System&) = delete;
   System& operator=(const System&) = delete;
@@ -56,7 +60,11 @@ class System {
   Tracking& tracking() { return *tracking_; }
   const Tracking& tracking() const { return *tracking_; }
   const LocalMapping& localMapping() const { return *mapping_; }
+  LocalMapping& localMapping() { return *mapping_; }
   const PlaceRecognizer& place() const { return *place_; }
+  /// Null without a loop candidate source.
+  const LoopClosing* loopClosing() const { return loop_closing_.get(); }
+  LoopClosing* loopClosing() { return loop_closing_.get(); }
   bool sequential() const { return options_.sequential; }
 
  private:
@@ -65,6 +73,7 @@ class System {
   std::unique_ptr<Map> map_;
   std::unique_ptr<LocalMapping> mapping_;
   std::unique_ptr<Tracking> tracking_;
+  std::unique_ptr<LoopClosing> loop_closing_;  ///< destroyed first: it uses all of the above
   bool shut_down_ = false;
 };
 

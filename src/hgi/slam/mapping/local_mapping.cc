@@ -136,6 +136,7 @@ void LocalMapping::clearState() {
 }
 
 void LocalMapping::process(const std::shared_ptr<KeyFrame>& keyframe) {
+  std::unique_lock work(work_mutex_);
   ThreadCpuTimer timer;
   processNewKeyFrame(keyframe);
   cullRecentPoints(keyframe);
@@ -160,6 +161,8 @@ void LocalMapping::process(const std::shared_ptr<KeyFrame>& keyframe) {
   }
   if (!keyframe->isBad()) place_.add(keyframe);
   timing_.add(timer.elapsedMs());
+  work.unlock();
+  if (listener_ && !keyframe->isBad()) listener_(keyframe);
 }
 
 void LocalMapping::processNewKeyFrame(const std::shared_ptr<KeyFrame>& keyframe) {

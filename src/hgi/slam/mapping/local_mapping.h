@@ -8,6 +8,7 @@
 #include <atomic>
 #include <condition_variable>
 #include <cstdint>
+#include <functional>
 #include <list>
 #include <memory>
 #include <mutex>
@@ -49,6 +50,14 @@ class LocalMapping {
   void interruptBA() { abort_ba_ = true; }
   std::size_t queued() const { return queue_.size(); }
 
+  /// Holds local mapping between keyframes while the lock lives (loop correction): waits for
+  /// the keyframe in progress, and no other starts until the lock is released.
+  std::unique_lock<std::mutex> pause() { return std::unique_lock(work_mutex_); }
+  /// Called with every keyframe finished (and not culled), e.g. to hand it to loop closing.
+  void setKeyFrameListener(std::function<void(const std::shared_ptr<KeyFrame>&)> listener) {
+    listener_ = std::move(listener);
+  }
+
   /// Sequential mode: processes every queued keyframe in the caller's thread.
   void processQueued();
   /// Forgets queued keyframes and recent points; waits for the thread to do it.
@@ -86,6 +95,8 @@ class LocalMapping {
   bool thread_running_ = false;
   std::atomic<bool> abort_ba_{false};
   std::list<std::shared_ptr<MapPoint>> recent_points_;  ///< mapping thread only
+  std::mutex work_mutex_;  ///< held while a keyframe is processed (see pause())
+  std::function<void(const std::shared_ptr<KeyFrame>&)> listener_;
 
   std::mutex reset_mutex_;
   std::condition_variable reset_done_;

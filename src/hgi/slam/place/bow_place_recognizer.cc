@@ -198,6 +198,24 @@ int BowPlaceRecognizer::matchKeyFrame(const KeyFrame& keyframe, Frame& frame, fl
   return matches;
 }
 
+std::vector<ScoredKeyFrame> BowPlaceRecognizer::keyFramesSharingWords(
+    const KeyFrame& query) const {
+  const BowDescription* d = AsBow(query.place());
+  if (!d || d->words.empty()) return {};
+  std::vector<ScoredKeyFrame> out;
+  std::lock_guard lock(mutex_);
+  for (const auto& r : database_.query(d->words, database_.size()))
+    out.push_back({keyframe_of_entry_.at(r.entry), r.score, r.shared_words});
+  return out;
+}
+
+double BowPlaceRecognizer::score(const KeyFrame& a, const KeyFrame& b) const {
+  const BowDescription* da = AsBow(a.place());
+  const BowDescription* db = AsBow(b.place());
+  if (!da || !db) return 0;
+  return vocabulary_->score(da->words, db->words);
+}
+
 std::vector<FeatureGroup> BowPlaceRecognizer::triangulationGroups(const KeyFrame& first,
                                                                   const KeyFrame& second) const {
   const BowDescription* a = AsBow(first.place());

@@ -33,6 +33,13 @@ struct BowPlaceSettings {
   static BowPlaceSettings FromSettings(const io::Settings& s);
 };
 
+/// A keyframe of the database that shares words with a query.
+struct ScoredKeyFrame {
+  std::shared_ptr<KeyFrame> keyframe;
+  double score = 0;
+  std::uint32_t shared_words = 0;
+};
+
 class BowPlaceRecognizer : public PlaceRecognizer {
  public:
   BowPlaceRecognizer(std::shared_ptr<const bow::OrbVocabulary> vocabulary,
@@ -50,6 +57,12 @@ class BowPlaceRecognizer : public PlaceRecognizer {
                     bool check_orientation) const override;
   std::vector<FeatureGroup> triangulationGroups(const KeyFrame& first,
                                                 const KeyFrame& second) const override;
+
+  /// Every keyframe in the database sharing a word with `query` (described), with its score
+  /// (loop detection: ORB-SLAM2's DetectLoopCandidates).
+  std::vector<ScoredKeyFrame> keyFramesSharingWords(const KeyFrame& query) const;
+  /// Similarity of two described keyframes (0 when either has no description).
+  double score(const KeyFrame& a, const KeyFrame& b) const;
 
  private:
   std::shared_ptr<const BowDescription> compute(const cv::Mat& descriptors) const;

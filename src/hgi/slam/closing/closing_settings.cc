@@ -1,0 +1,26 @@
+#include "hgi/slam/closing/closing_settings.h"
+
+namespace hgi::slam {
+
+OrbLoopSourceSettings OrbLoopSourceSettings::FromSettings(const io::Settings& s) {
+  OrbLoopSourceSettings o;
+  o.consistency_threshold = s.getInt("LoopClosing.consistencyThreshold", o.consistency_threshold);
+  o.min_common_words_ratio = static_cast<float>(
+      s.getDouble("LoopClosing.minCommonWordsRatio", o.min_common_words_ratio));
+  return o;
+}
+
+LoopClosingSettings LoopClosingSettings::FromSettings(const io::Settings& s) {
+  LoopClosingSettings o;
+  o.orb = OrbLoopSourceSettings::FromSettings(s);
+  o.min_bow_matches = s.getInt("LoopClosing.minBowMatches", o.min_bow_matches);
+  o.min_sim3_inliers = s.getInt("LoopClosing.minSim3Inliers", o.min_sim3_inliers);
+  o.min_projected_matches = s.getInt("LoopClosing.minProjectedMatches", o.min_projected_matches);
+  o.essential_min_weight = s.getInt("LoopClosing.essentialMinWeight", o.essential_min_weight);
+  o.essential_iterations = s.getInt("LoopClosing.essentialIterations", o.essential_iterations);
+  o.global_ba_iterations = s.getInt("LoopClosing.globalBAIterations", o.global_ba_iterations);
+  o.global_ba = s.getBool("LoopClosing.globalBA", o.global_ba);
+  return o;
+}
+
+}  // namespace hgi::slam

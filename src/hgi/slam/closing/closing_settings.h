@@ -1,0 +1,56 @@
+#pragma once
+// Loop closing; defaults are ORB-SLAM2's (LoopClosing.cc, Sim3Solver.cc, Optimizer.cc).
+
+#include <cstddef>
+
+#include "hgi/io/settings.h"
+
+namespace hgi::slam {
+
+/// The ORB bag-of-words candidate source (LoopClosing::DetectLoop, DetectLoopCandidates).
+struct OrbLoopSourceSettings {
+  /// No loop is searched before the map has this many keyframes, nor within this many
+  /// keyframes after the last loop (mnId < mLastLoopKFid + 10, KeyFramesInMap() <= 10).
+  std::size_t min_keyframes = 10;
+  float min_common_words_ratio = 0.8f;  ///< candidates share 0.8 of the most shared words
+  float min_accumulated_ratio = 0.75f;  ///< groups above 0.75 of the best accumulated score
+  std::size_t group_covisibles = 10;    ///< GetBestCovisibilityKeyFrames(10) per candidate
+  int consistency_threshold = 3;        ///< mnCovisibilityConsistencyTh: three keyframes in a row
+
+  static OrbLoopSourceSettings FromSettings(const io::Settings& s);
+};
+
+struct Sim3RansacSettings {
+  double probability = 0.99;  ///< SetRansacParameters(0.99, 20, 300)
+  int min_inliers = 20;
+  int max_iterations = 300;
+  int iterations_per_call = 5;  ///< ComputeSim3 iterates each candidate 5 times per round
+  double chi2 = 9.210;          ///< inlier bound (2 dof, 99%) times the level's sigma^2
+};
+
+struct LoopClosingSettings {
+  OrbLoopSourceSettings orb;
+  Sim3RansacSettings ransac;
+  // Verification (LoopClosing::ComputeSim3).
+  float bow_nn_ratio = 0.75f;        ///< ORBmatcher matcher(0.75, true)
+  int min_bow_matches = 20;          ///< candidates with fewer BoW matches are discarded
+  float sim3_search_radius = 7.5f;   ///< SearchBySim3(..., 7.5)
+  double sim3_optimization_chi2 = 10.0;  ///< OptimizeSim3(..., th2 = 10)
+  int sim3_optimization_iterations = 5;  ///< first pass; 10 more when outliers were dropped
+  int sim3_refine_iterations = 10;
+  int min_sim3_inliers = 20;        ///< nInliers >= 20 after OptimizeSim3
+  float projection_radius = 10.0f;  ///< SearchByProjection(mpCurrentKF, mScw, ..., 10)
+  int min_projected_matches = 40;   ///< nTotalMatches >= 40 accepts the loop
+  // Correction (CorrectLoop, SearchAndFuse, OptimizeEssentialGraph).
+  float fuse_radius = 4.0f;          ///< matcher.Fuse(pKF, cvScw, mvpLoopMapPoints, 4, ...)
+  float fuse_nn_ratio = 0.8f;        ///< ORBmatcher matcher(0.8)
+  int essential_min_weight = 100;    ///< minFeat: covisibility edges of the essential graph
+  int essential_iterations = 20;     ///< optimizer.optimize(20)
+  int global_ba_iterations = 10;     ///< RunGlobalBundleAdjustment: GlobalBundleAdjustemnt(10)
+  bool global_ba = true;             ///< off only for experiments
+  std::size_t queue_capacity = 64;   ///< keyframes waiting for loop detection
+
+  static LoopClosingSettings FromSettings(const io::Settings& s);
+};
+
+}  // namespace hgi::slam

@@ -1,0 +1,429 @@
+#include "hgi/slam/closing/loop_closing.h"
+
+#include <chrono>
+#include <mutex>
+#include <set>
+#include <unordered_set>
+
+#include <spdlog/spdlog.h>
+
+#include "hgi/slam/closing/essential_graph.h"
+#include "hgi/slam/closing/loop_global_ba.h"
+#include "hgi/slam/closing/sim3_optimizer.h"
+#include "hgi/slam/closing/sim3_solver.h"
+#include "hgi/slam/data/keyframe.h"
+#include "hgi/slam/data/map.h"
+#include "hgi/slam/data/map_point.h"
+#include "hgi/slam/mapping/local_mapping.h"
+#include "hgi/slam/place/place_recognizer.h"
+#include "hgi/util/thread_cpu_timer.h"
+
+namespace hgi::slam {
+
+namespace {
+
+PinholeProjection ProjectionOf(const KeyFrame& kf) {
+  return {kf.camera->fx, kf.camera->fy, kf.camera->cx, kf.camera->cy};
+}
+
+// The Sim(3) correspondences of the query's matches: its own point and the candidate's point
+// at each matched keypoint, in their cameras' frames. `slots` receives the query keypoint of
+// each correspondence.
+std::vector<Sim3Match> Correspondences(const KeyFrame& kf1, const KeyFrame& kf2,
+                                       const PointMatches& matches, double chi2,
+                                       std::vector<std::size_t>* slots) {
+  std::vector<Sim3Match> out;
+  slots->clear();
+  const std::shared_ptr<const KeyFrame> kf2_ptr = kf2.shared_from_this();
+  const geometry::SE3 T1w = kf1.pose(), T2w = kf2.pose();
+  const auto points1 = kf1.mapPoints();
+  for (std::size_t i = 0; i < matches.size(); ++i) {
+    const auto& p2 = matches[i];
+    const auto& p1 = points1[i];
+    if (!p1 || !p2 || p1->isBad() || p2->isBad()) continue;
+    const int j = p2->indexIn(std::const_pointer_cast<KeyFrame>(kf2_ptr));
+    if (j < 0) continue;
+    const cv::KeyPoint& k1 = kf1.keypoints[i];
+    const cv::KeyPoint& k2 = kf2.keypoints[static_cast<std::size_t>(j)];
+    const auto l1 = static_cast<std::size_t>(k1.octave), l2 = static_cast<std::size_t>(k2.octave);
+    Sim3Match m;
+    m.p1 = T1w * p1->position();
+    m.p2 = T2w * p2->position();
+    m.uv1 = {k1.pt.x, k1.pt.y};
+    m.uv2 = {k2.pt.x, k2.pt.y};
+    m.max_error1 = chi2 * kf1.camera->level_sigma2[l1];
+    m.max_error2 = chi2 * kf2.camera->level_sigma2[l2];
+    m.information1 = kf1.camera->inv_level_sigma2[l1];
+    m.information2 = kf2.camera->inv_level_sigma2[l2];
+    out.push_back(m);
+    slots->push_back(i);
+  }
+  return out;
+}
+
+}  // namespace
+
+LoopClosing::LoopClosing(LoopClosingSettings settings, MatcherSettings matcher,
+                         BundleAdjustmentSettings ba, Map& map, PlaceRecognizer& place,
+                         LocalMapping& mapping, std::unique_ptr<LoopCandidateSource> source)
+    : settings_(settings),
+      matcher_(matcher),
+      ba_(ba),
+      map_(map),
+      place_(place),
+      mapping_(mapping),
+      source_(std::move(source)),
+      queue_(settings.queue_capacity) {}
+
+LoopClosing::~LoopClosing() {
+  stopThread();
+  stopGlobalBA();
+}
+
+void LoopClosing::startThread() {
+  if (!thread_.joinable()) thread_ = std::thread([this] { run(); });
+}
+
+void LoopClosing::stopThread() {
+  if (thread_.joinable()) {
+    queue_.close();
+    thread_.join();
+  }
+  // A global BA still running is let finish: its result is part of the run.
+  if (gba_thread_.joinable()) gba_thread_.join();
+}
+
+void LoopClosing::insertKeyFrame(const std::shared_ptr<KeyFrame>& keyframe) {
+  if (!queue_.tryPush(keyframe)) spdlog::warn("loop closing queue full: keyframe {} skipped", keyframe->id);
+}
+
+void LoopClosing::run() {
+  while (auto keyframe = queue_.pop()) process(*keyframe);
+}
+
+void LoopClosing::processQueued() {
+  while (auto keyframe = queue_.tryPop()) process(*keyframe);
+}
+
+void LoopClosing::clearQueue() {
+  while (queue_.tryPop()) {
+  }
+}
+
+std::vector<LoopRecord> LoopClosing::loops() const {
+  std::lock_guard lock(records_mutex_);
+  return loops_;
+}
+
+LoopVerificationCounts LoopClosing::counts() const {
+  std::lock_guard lock(records_mutex_);
+  return counts_;
+}
+
+void LoopClosing::process(const std::shared_ptr<KeyFrame>& keyframe) {
+  if (keyframe->isBad()) return;
+  ThreadCpuTimer detection_timer;
+  // Too early in the map, or too soon after the last loop (ORB-SLAM2: 10 keyframes).
+  const std::size_t gap = settings_.orb.min_keyframes;
+  if (map_.numKeyFrames() <= gap ||
+      (any_loop_ && keyframe->id < last_loop_keyframe_ + gap)) {
+    source_->skipped(keyframe);
+    return;
+  }
+  keyframe->setNotErase();
+  const auto candidates = source_->candidates(keyframe);
+  detection_timing_.add(detection_timer.elapsedMs());
+  {
+    std::lock_guard lock(records_mutex_);
+    ++counts_.queries;
+    counts_.with_candidates += !candidates.empty();
+    counts_.candidates += static_cast<int>(candidates.size());
+  }
+  if (candidates.empty()) {
+    keyframe->setErase(map_);
+    return;
+  }
+  ThreadCpuTimer verification_timer;
+  LoopVerification loop = verify(keyframe, candidates);
+  verification_timing_.add(verification_timer.elapsedMs());
+  if (!loop.accepted) {
+    keyframe->setErase(map_);
+    return;
+  }
+  correct(keyframe, loop);
+}
+
+LoopVerification LoopClosing::verify(const std::shared_ptr<KeyFrame>& keyframe,
+                                     const std::vector<LoopCandidate>& candidates) {
+  LoopVerification out;
+  struct Trial {
+    std::shared_ptr<KeyFrame> kf;
+    PointMatches matches;
+    std::vector<std::size_t> slots;
+    std::unique_ptr<Sim3Ransac> ransac;
+    int bow_matches = 0;
+  };
+  std::vector<Trial> trials;
+  LoopVerificationCounts counts;
+  for (const auto& c : candidates) {
+    if (!c.keyframe || c.keyframe->isBad()) continue;
+    c.keyframe->setNotErase();
+    Trial t;
+    t.kf = c.keyframe;
+    t.matches = SearchKeyFrames(*keyframe, *c.keyframe, place_.triangulationGroups(*keyframe, *c.keyframe),
+                                settings_.bow_nn_ratio, true, matcher_);
+    for (const auto& p : t.matches) t.bow_matches += p != nullptr;
+    if (t.bow_matches < settings_.min_bow_matches) {
+      ++counts.few_bow_matches;
+      continue;
+    }
+    const auto corr = Correspondences(*keyframe, *c.keyframe, t.matches, settings_.ransac.chi2, &t.slots);
+    t.ransac = std::make_unique<Sim3Ransac>(corr, ProjectionOf(*keyframe), ProjectionOf(*c.keyframe),
+                                            settings_.ransac,
+                                            static_cast<std::uint32_t>(keyframe->id));
+    trials.push_back(std::move(t));
+  }
+  // Round-robin RANSAC over the candidates until one gives a verified similarity.
+  std::vector<bool> open(trials.size(), true);
+  std::size_t remaining = trials.size();
+  Sim3OptimizationSettings optimization;
+  optimization.chi2 = settings_.sim3_optimization_chi2;
+  optimization.iterations = settings_.sim3_optimization_iterations;
+  optimization.refine_iterations = settings_.sim3_refine_iterations;
+  while (remaining > 0 && !out.matched) {
+    for (std::size_t k = 0; k < trials.size() && !out.matched; ++k) {
+      if (!open[k]) continue;
+      Trial& t = trials[k];
+      const auto S12 = t.ransac->iterate(settings_.ransac.iterations_per_call);
+      if (!S12) {
+        if (t.ransac->exhausted()) {
+          open[k] = false;
+          --remaining;
+          ++counts.ransac_failed;
+        }
+        continue;
+      }
+      // The RANSAC inliers, then more matches guided by the similarity.
+      PointMatches matches(t.matches.size());
+      const auto& inliers = t.ransac->inliers();
+      for (std::size_t m = 0; m < t.slots.size(); ++m)
+        if (inliers[m]) matches[t.slots[m]] = t.matches[t.slots[m]];
+      SearchBySim3(*keyframe, *t.kf, &matches, *S12, settings_.sim3_search_radius, matcher_);
+      std::vector<std::size_t> slots;
+      const auto corr = Correspondences(*keyframe, *t.kf, matches, settings_.ransac.chi2, &slots);
+      geometry::Sim3 S = *S12;
+      std::vector<bool> kept(corr.size(), true);
+      const int n = OptimizeSim3(corr, ProjectionOf(*keyframe), ProjectionOf(*t.kf), &S, &kept,
+                                 optimization);
+      if (n < settings_.min_sim3_inliers) {
+        // This hypothesis failed; the candidate's RANSAC may still find another.
+        if (t.ransac->exhausted()) {
+          open[k] = false;
+          --remaining;
+        }
+        ++counts.few_inliers;
+        continue;
+      }
+      PointMatches verified(t.matches.size());
+      for (std::size_t m = 0; m < slots.size(); ++m)
+        if (kept[m]) verified[slots[m]] = matches[slots[m]];
+      out.matched = t.kf;
+      out.S_cw = S * geometry::Sim3(t.kf->pose());
+      out.current_matches = std::move(verified);
+      out.record.bow_matches = t.bow_matches;
+      out.record.sim3_inliers = n;
+    }
+  }
+  const auto release = [&](const std::shared_ptr<KeyFrame>& keep) {
+    for (const auto& c : candidates)
+      if (c.keyframe && c.keyframe != keep) c.keyframe->setErase(map_);
+  };
+  if (!out.matched) {
+    release(nullptr);
+    std::lock_guard lock(records_mutex_);
+    counts_.few_bow_matches += counts.few_bow_matches;
+    counts_.ransac_failed += counts.ransac_failed;
+    counts_.few_inliers += counts.few_inliers;
+    return out;
+  }
+  // The map points of the matched keyframe's neighbourhood, projected with the similarity.
+  std::unordered_set<std::uint64_t> seen;
+  auto neighbourhood = out.matched->covisibles();
+  neighbourhood.push_back(out.matched);
+  for (const auto& kf : neighbourhood) {
+    for (const auto& p : kf->mapPoints()) {
+      if (!p || p->isBad() || !seen.insert(p->id).second) continue;
+      out.loop_points.push_back(p);
+    }
+  }
+  SearchByProjectionSim3(*keyframe, out.S_cw, out.loop_points, &out.current_matches,
+                         settings_.projection_radius, matcher_);
+  int total = 0;
+  for (const auto& p : out.current_matches) total += p != nullptr;
+  out.record.projected_matches = total;
+  out.accepted = total >= settings_.min_projected_matches;
+  release(out.accepted ? out.matched : nullptr);
+  if (!out.accepted) out.matched->setErase(map_);
+  std::lock_guard lock(records_mutex_);
+  counts_.few_bow_matches += counts.few_bow_matches;
+  counts_.ransac_failed += counts.ransac_failed;
+  counts_.few_inliers += counts.few_inliers;
+  counts_.few_projected += !out.accepted;
+  counts_.accepted += out.accepted;
+  return out;
+}
+
+void LoopClosing::correct(const std::shared_ptr<KeyFrame>& keyframe, LoopVerification& loop) {
+  ThreadCpuTimer timer;
+  // A global BA of an earlier loop is outdated now.
+  stopGlobalBA();
+  const auto pause = mapping_.pause();
+  std::unique_lock map_lock(map_.update_mutex);
+
+  keyframe->updateConnections();
+  auto connected = keyframe->covisibles();
+  connected.push_back(keyframe);
+  EssentialGraphInput graph;
+  graph.loop_keyframe = loop.matched;
+  graph.current_keyframe = keyframe;
+  const geometry::SE3 T_wc = keyframe->inversePose();
+  for (const auto& kf : connected) {
+    if (kf->isBad()) continue;
+    const geometry::SE3 T_iw = kf->pose();
+    graph.non_corrected[kf->id] = geometry::Sim3(T_iw);
+    // The neighbour keeps its pose relative to the query keyframe.
+    graph.corrected[kf->id] =
+        kf == keyframe ? loop.S_cw : geometry::Sim3(T_iw * T_wc) * loop.S_cw;
+  }
+  // Points and poses of the neighbourhood follow the correction.
+  std::unordered_set<std::uint64_t> corrected_points;
+  for (const auto& kf : connected) {
+    if (kf->isBad()) continue;
+    const geometry::Sim3& S_iw = graph.corrected.at(kf->id);
+    const geometry::Sim3 S_wi = S_iw.inverse();
+    const geometry::Sim3& S_iw_before = graph.non_corrected.at(kf->id);
+    for (const auto& p : kf->mapPoints()) {
+      if (!p || p->isBad() || !corrected_points.insert(p->id).second) continue;
+      p->setPosition(S_wi * (S_iw_before * p->position()));
+      p->updateNormalAndDepth();
+      graph.corrected_point_reference[p->id] = kf->id;
+    }
+    kf->setPose(ToSE3(S_iw));
+    kf->updateConnections();
+  }
+  // Loop fusion: the query's matched keypoints take the loop's points.
+  int fused = 0;
+  for (std::size_t i = 0; i < loop.current_matches.size(); ++i) {
+    const auto& loop_point = loop.current_matches[i];
+    if (!loop_point || loop_point->isBad()) continue;
+    const auto current = keyframe->mapPoint(i);
+    if (current && !current->isBad()) {
+      if (current != loop_point) current->replace(loop_point, map_);
+    } else {
+      keyframe->addMapPoint(loop_point, i);
+      loop_point->addObservation(keyframe, i);
+      loop_point->computeDistinctiveDescriptor();
+    }
+    ++fused;
+  }
+  // SearchAndFuse: the loop's points into every corrected neighbour.
+  for (const auto& kf : connected) {
+    if (kf->isBad()) continue;
+    const auto replace =
+        FuseSim3(kf, graph.corrected.at(kf->id), loop.loop_points, settings_.fuse_radius, matcher_);
+    for (std::size_t k = 0; k < replace.size(); ++k)
+      if (replace[k] && !replace[k]->isBad() && !loop.loop_points[k]->isBad())
+        replace[k]->replace(loop.loop_points[k], map_);
+  }
+  // The links the loop created.
+  std::unordered_set<std::uint64_t> connected_ids;
+  for (const auto& kf : connected) connected_ids.insert(kf->id);
+  for (const auto& kf : connected) {
+    if (kf->isBad()) continue;
+    std::unordered_set<std::uint64_t> previous;
+    for (const auto& n : kf->covisibles()) previous.insert(n->id);
+    kf->updateConnections();
+    auto& links = graph.loop_connections[kf->id];
+    for (const auto& n : kf->covisibles())
+      if (!previous.count(n->id) && !connected_ids.count(n->id)) links.insert(n->id);
+  }
+  const double correction_ms = timer.elapsedMs();
+
+  ThreadCpuTimer graph_timer;
+  EssentialGraphSettings eg;
+  eg.min_weight = settings_.essential_min_weight;
+  eg.iterations = settings_.essential_iterations;
+  const EssentialGraphStats stats = OptimizeEssentialGraph(map_, graph, eg);
+  loop.matched->addLoopEdge(keyframe);
+  keyframe->addLoopEdge(loop.matched);
+  const double graph_ms = graph_timer.elapsedMs();
+  map_lock.unlock();
+
+  LoopRecord& r = loop.record;
+  r.query_keyframe = keyframe->id;
+  r.matched_keyframe = loop.matched->id;
+  r.query_frame = keyframe->frame_id;
+  r.matched_frame = loop.matched->frame_id;
+  r.query_timestamp = keyframe->timestamp;
+  r.scale = loop.S_cw.scale();
+  r.correction_ms = correction_ms;
+  r.essential_graph_ms = graph_ms;
+  r.essential_nodes = stats.nodes;
+  r.essential_edges = stats.edges;
+  correction_timing_.add(correction_ms);
+  essential_timing_.add(graph_ms);
+  spdlog::info(
+      "loop: keyframe {} (frame {}) with keyframe {} (frame {}): {} BoW matches, {} Sim(3) "
+      "inliers, {} projected matches, scale {:.3f}, {} fused; correction {:.0f} ms, essential "
+      "graph {:.0f} ms ({} nodes, {} edges, cost {:.3g} -> {:.3g})",
+      r.query_keyframe, r.query_frame, r.matched_keyframe, r.matched_frame, r.bow_matches,
+      r.sim3_inliers, r.projected_matches, r.scale, fused, correction_ms, graph_ms, stats.nodes,
+      stats.edges, stats.initial_cost, stats.final_cost);
+  {
+    std::lock_guard lock(records_mutex_);
+    loops_.push_back(r);
+  }
+  any_loop_ = true;
+  last_loop_keyframe_ = keyframe->id;
+  if (settings_.global_ba) startGlobalBA(keyframe->id);
+}
+
+void LoopClosing::stopGlobalBA() {
+  if (!gba_thread_.joinable()) return;
+  gba_abort_ = true;
+  gba_thread_.join();
+}
+
+void LoopClosing::startGlobalBA(std::uint64_t loop_id) {
+  gba_abort_ = false;
+  // Sequential runs stay reproducible: the global BA runs inline there.
+  if (!thread_.joinable()) {
+    runGlobalBA(loop_id);
+    return;
+  }
+  gba_thread_ = std::thread([this, loop_id] { runGlobalBA(loop_id); });
+}
+
+void LoopClosing::runGlobalBA(std::uint64_t loop_id) {
+  const auto start = std::chrono::steady_clock::now();
+  const GlobalBAResult result =
+      SolveGlobalBA(map_, settings_.global_ba_iterations, &gba_abort_, ba_);
+  if (result.interrupted) {
+    ++gba_interrupted_;
+    spdlog::info("global BA after the loop at keyframe {} interrupted by a newer loop", loop_id);
+    return;
+  }
+  {
+    const auto pause = mapping_.pause();
+    std::lock_guard lock(map_.update_mutex);
+    ApplyGlobalBA(map_, result);
+  }
+  const double ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  gba_timing_.add(ms);
+  ++gba_finished_;
+  spdlog::info("global BA after the loop at keyframe {}: {} keyframes, {} points, {} observations, {:.0f} ms",
+               loop_id, result.keyframes, result.points.size(), result.observations, ms);
+}
+
+}  // namespace hgi::slam

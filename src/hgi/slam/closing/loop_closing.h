@@ -1,0 +1,132 @@
+#pragma once
+// Loop closing (ORB-SLAM2's LoopClosing), fed with the keyframes local mapping has finished:
+// candidates from a LoopCandidateSource, verification by a Sim(3) between the keyframes
+// (BoW-guided ORB matches, RANSAC with Horn's closed form, guided matching, Ceres
+// optimisation, projection of the loop's map points), then the correction (local mapping
+// paused, the Sim(3) propagated through the covisible keyframes and their points, duplicates
+// fused, the essential graph optimised) and a global bundle adjustment in its own thread that
+// a newer loop interrupts. Runs in its own thread, or in the caller's (sequential mode, where
+// the global bundle adjustment runs inline too).
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <thread>
+#include <vector>
+
+#include "hgi/geometry/se3.h"
+#include "hgi/slam/closing/closing_settings.h"
+#include "hgi/slam/closing/loop_candidate_source.h"
+#include "hgi/slam/closing/loop_matching.h"
+#include "hgi/slam/match/matcher_settings.h"
+#include "hgi/slam/optimize/optimizer_settings.h"
+#include "hgi/util/bounded_queue.h"
+#include "hgi/util/timing_stats.h"
+
+namespace hgi::slam {
+
+class KeyFrame;
+class LocalMapping;
+class Map;
+class MapPoint;
+class PlaceRecognizer;
+
+/// One accepted loop.
+struct LoopRecord {
+  std::uint64_t query_keyframe = 0, matched_keyframe = 0;
+  std::uint64_t query_frame = 0, matched_frame = 0;
+  double query_timestamp = 0;
+  int bow_matches = 0;        ///< keyframe-to-keyframe matches of the candidate
+  int sim3_inliers = 0;       ///< after the Sim(3) optimisation
+  int projected_matches = 0;  ///< with the loop's map points projected (the acceptance count)
+  double scale = 1;           ///< scale of the correction at the query keyframe
+  double correction_ms = 0, essential_graph_ms = 0;
+  std::size_t essential_nodes = 0, essential_edges = 0;
+};
+
+/// Why candidates were rejected (counts over the run).
+struct LoopVerificationCounts {
+  int queries = 0, with_candidates = 0, candidates = 0;
+  int few_bow_matches = 0, ransac_failed = 0, few_inliers = 0, few_projected = 0, accepted = 0;
+};
+
+/// What verifying one keyframe's candidates found.
+struct LoopVerification {
+  bool accepted = false;
+  std::shared_ptr<KeyFrame> matched;
+  geometry::Sim3 S_cw;                ///< corrected pose of the query keyframe
+  PointMatches current_matches;       ///< per keypoint of the query: the loop point
+  std::vector<std::shared_ptr<MapPoint>> loop_points;  ///< points of the matched neighbourhood
+  LoopRecord record;
+};
+
+class LoopClosing {
+ public:
+  LoopClosing(LoopClosingSettings settings, MatcherSettings matcher, BundleAdjustmentSettings ba,
+              Map& map, PlaceRecognizer& place, LocalMapping& mapping,
+              std::unique_ptr<LoopCandidateSource> source);
+  ~LoopClosing();
+  LoopClosing(const LoopClosing&) = delete;
+  LoopClosing& operator=(const LoopClosing&) = delete;
+
+  void startThread();
+  /// Processes what is queued, finishes a running global BA, ends the thread.
+  void stopThread();
+  /// Queues a keyframe local mapping has finished (never blocks; dropped when full).
+  void insertKeyFrame(const std::shared_ptr<KeyFrame>& keyframe);
+  /// Sequential mode: detection, correction and global BA for every queued keyframe here.
+  void processQueued();
+  /// Forgets queued keyframes and the source's state (map reset). Not with a running thread.
+  void clearQueue();
+
+  /// Verification alone (no correction), for tests and for other callers.
+  LoopVerification verify(const std::shared_ptr<KeyFrame>& keyframe,
+                          const std::vector<LoopCandidate>& candidates);
+
+  std::string sourceName() const { return source_->name(); }
+  std::vector<LoopRecord> loops() const;
+  LoopVerificationCounts counts() const;
+  int globalBAsFinished() const { return gba_finished_; }
+  int globalBAsInterrupted() const { return gba_interrupted_; }
+  const TimingStats& detectionTiming() const { return detection_timing_; }
+  const TimingStats& verificationTiming() const { return verification_timing_; }
+  const TimingStats& correctionTiming() const { return correction_timing_; }
+  const TimingStats& essentialGraphTiming() const { return essential_timing_; }
+  const TimingStats& globalBATiming() const { return gba_timing_; }
+
+ private:
+  void run();
+  void process(const std::shared_ptr<KeyFrame>& keyframe);
+  void correct(const std::shared_ptr<KeyFrame>& keyframe, LoopVerification& loop);
+  void startGlobalBA(std::uint64_t loop_id);
+  void runGlobalBA(std::uint64_t loop_id);
+  void stopGlobalBA();
+
+  LoopClosingSettings settings_;
+  MatcherSettings matcher_;
+  BundleAdjustmentSettings ba_;
+  Map& map_;
+  PlaceRecognizer& place_;
+  LocalMapping& mapping_;
+  std::unique_ptr<LoopCandidateSource> source_;
+
+  BoundedQueue<std::shared_ptr<KeyFrame>> queue_;
+  std::thread thread_;
+  std::uint64_t last_loop_keyframe_ = 0;
+  bool any_loop_ = false;
+
+  std::thread gba_thread_;
+  std::atomic<bool> gba_abort_{false};
+  std::atomic<int> gba_finished_{0}, gba_interrupted_{0};
+
+  mutable std::mutex records_mutex_;
+  std::vector<LoopRecord> loops_;
+  LoopVerificationCounts counts_;
+  TimingStats detection_timing_, verification_timing_, correction_timing_, essential_timing_,
+      gba_timing_;
+};
+
+}  // namespace hgi::slam

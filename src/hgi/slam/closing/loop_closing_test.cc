@@ -1,0 +1,174 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "hgi/bow/training.h"
+#include "hgi/eval/alignment.h"
+#include "hgi/feature/orb_extractor.h"
+#include "hgi/sim/shapes.h"
+#include "hgi/sim/simulator.h"
+#include "hgi/sim/source.h"
+#include "hgi/slam/closing/loop_closing.h"
+#include "hgi/slam/closing/orb_loop_source.h"
+#include "hgi/slam/data/keyframe.h"
+#include "hgi/slam/data/map.h"
+#include "hgi/slam/place/bow_place_recognizer.h"
+#include "hgi/slam/system.h"
+
+namespace hgi::slam {
+namespace {
+
+// A small block driven around 1.4 times at half KITTI resolution: the end revisits the start.
+sim::ShapeSettings SmallLoop() {
+  sim::ShapeSettings s;
+  s.shape = sim::Shape::kLoop;
+  s.block_length = 60;
+  s.block_width = 40;
+  s.corner_radius = 10;
+  s.laps = 2;
+  return s;
+}
+
+geometry::PinholeCamera HalfKitti() { return sim::KittiDefaultCamera().scaled(0.5); }
+
+struct LoopRun {
+  std::unique_ptr<sim::Simulator> sim;
+  std::unique_ptr<System> system;
+  double ate = -1, length = 0;
+  std::size_t frames = 0;
+};
+
+// k 10, L 3 ORB vocabulary from another city (seed 1001) along the same shape.
+std::shared_ptr<const bow::OrbVocabulary> TestVocabulary() {
+  static std::shared_ptr<const bow::OrbVocabulary> vocabulary;
+  if (vocabulary) return vocabulary;
+  sim::SimSettings settings;
+  settings.seed = 1001;
+  settings.threads = 1;
+  const sim::Simulator other(sim::MakeShapeTrajectory(SmallLoop()), HalfKitti(), settings);
+  auto context = other.makeContext();
+  const feature::OrbExtractor extractor;
+  std::vector<cv::Mat> descriptors;
+  for (std::size_t i = 0; i < other.frameCount(); i += 12)
+    descriptors.push_back(extractor.extract(other.render(i, context.get())).descriptors);
+  bow::TrainingSettings training;
+  training.branching = 10;
+  training.depth = 3;
+  training.threads = 1;
+  vocabulary = std::make_shared<const bow::OrbVocabulary>(
+      bow::TrainVocabulary<bow::BinaryDescriptor256>(descriptors, training));
+  return vocabulary;
+}
+
+BowPlaceSettings TestBowSettings() {
+  BowPlaceSettings s;
+  s.feature_levels_up = 1;  // features grouped at depth 2, as 4 levels up in an L 6 tree
+  return s;
+}
+
+LoopRun RunLoop(bool close_loops, std::size_t frames) {
+  LoopRun r;
+  sim::SimSettings settings;
+  settings.seed = 1;
+  settings.threads = 1;
+  r.sim = std::make_unique<sim::Simulator>(sim::MakeShapeTrajectory(SmallLoop()), HalfKitti(),
+                                           settings);
+  auto place = std::make_unique<BowPlaceRecognizer>(TestVocabulary(), TestBowSettings());
+  std::unique_ptr<LoopCandidateSource> source;
+  if (close_loops) source = std::make_unique<OrbLoopSource>(*place);
+  r.system = std::make_unique<System>(HalfKitti(), SlamSettings{}, SystemOptions{true},
+                                      std::move(place), std::move(source));
+  auto context = r.sim->makeContext();
+  r.frames = std::min(frames, r.sim->frameCount());
+  const auto& truth = r.sim->groundTruth().poses;
+  for (std::size_t i = 0; i < r.frames; ++i)
+    r.system->track(r.sim->render(i, context.get()), truth[i].timestamp);
+  r.system->shutdown();
+  std::vector<Eigen::Vector3d> estimated, reference;
+  for (const auto& p : r.system->frameTrajectory()) {
+    if (p.lost) continue;
+    estimated.push_back(p.T_wc.translation());
+    reference.push_back(truth[p.frame_id].pose.translation());
+  }
+  if (estimated.size() > 2) {
+    const geometry::Sim3 S = eval::Umeyama(estimated, reference, true);
+    double sum = 0;
+    for (std::size_t i = 0; i < estimated.size(); ++i)
+      sum += (reference[i] - S * estimated[i]).squaredNorm();
+    r.ate = std::sqrt(sum / static_cast<double>(estimated.size()));
+    for (std::size_t i = 1; i < reference.size(); ++i)
+      r.length += (reference[i] - reference[i - 1]).norm();
+  }
+  return r;
+}
+
+Eigen::Vector3d TruePosition(const LoopRun& r, const KeyFrame& kf) {
+  return r.sim->groundTruth().poses[kf.frame_id].pose.translation();
+}
+
+// One lap is about 230 frames; 320 frames come back past the start.
+constexpr std::size_t kFrames = 320;
+
+TEST(LoopClosing, ClosesARenderedLoopEndToEnd) {
+  const LoopRun with = RunLoop(true, kFrames);
+  const LoopRun without = RunLoop(false, kFrames);
+  const auto loops = with.system->loopClosing()->loops();
+  std::printf("%zu frames, %zu loops; ATE with loop closing %.3f m = %.2f%% of %.0f m, without "
+              "%.3f m = %.2f%%\n",
+              with.frames, loops.size(), with.ate, 100 * with.ate / with.length, with.length,
+              without.ate, 100 * without.ate / without.length);
+  ASSERT_GE(loops.size(), 1u);
+  const auto& truth = with.sim->groundTruth().poses;
+  for (const auto& l : loops) {
+    const double d = (truth[l.query_frame].pose.translation() -
+                      truth[l.matched_frame].pose.translation())
+                         .norm();
+    std::printf("loop: frame %llu with frame %llu, %.1f m apart, %d inliers, %d projected\n",
+                static_cast<unsigned long long>(l.query_frame),
+                static_cast<unsigned long long>(l.matched_frame), d, l.sim3_inliers,
+                l.projected_matches);
+    EXPECT_LT(d, 10.0) << "a false loop";
+    EXPECT_GE(l.projected_matches, 40);
+  }
+  EXPECT_GE(with.system->loopClosing()->globalBAsFinished(), 1);
+  EXPECT_LT(with.ate, 0.01 * with.length);
+  EXPECT_LT(with.ate, 0.5 * without.ate);
+}
+
+TEST(LoopClosing, VerificationRejectsACandidateFromAnotherPlace) {
+  LoopRun r = RunLoop(false, 200);
+  // The query: the last keyframe; the candidate: the keyframe farthest from it.
+  std::vector<std::shared_ptr<KeyFrame>> keyframes;
+  for (const auto& kf : r.system->map().keyFrames())
+    if (!kf->isBad()) keyframes.push_back(kf);
+  ASSERT_GT(keyframes.size(), 10u);
+  const auto query = keyframes.back();
+  std::shared_ptr<KeyFrame> far;
+  double far_distance = 0;
+  for (const auto& kf : keyframes) {
+    const double d = (TruePosition(r, *kf) - TruePosition(r, *query)).norm();
+    if (d > far_distance) far_distance = d, far = kf;
+  }
+  ASSERT_GT(far_distance, 30.0);
+  // Verification alone, through a loop closer over the same map.
+  auto place = std::make_unique<BowPlaceRecognizer>(TestVocabulary(), TestBowSettings());
+  auto* bow = place.get();
+  for (const auto& kf : keyframes) bow->add(kf);
+  Map& map = r.system->map();
+  LocalMapping& mapping = r.system->localMapping();
+  LoopClosing closing(LoopClosingSettings{}, MatcherSettings{}, BundleAdjustmentSettings{}, map,
+                      *bow, mapping, std::make_unique<OrbLoopSource>(*bow));
+  const LoopVerification v = closing.verify(query, {{far, 1.0}});
+  const auto c = closing.counts();
+  std::printf("query frame %llu, candidate frame %llu %.0f m away: %s (BoW-few %d, RANSAC %d, "
+              "inliers %d, projected %d)\n",
+              static_cast<unsigned long long>(query->frame_id),
+              static_cast<unsigned long long>(far->frame_id), far_distance,
+              v.accepted ? "accepted" : "rejected", c.few_bow_matches, c.ransac_failed,
+              c.few_inliers, c.few_projected);
+  EXPECT_FALSE(v.accepted);
+}
+
+}  // namespace
+}  // namespace hgi::slam

@@ -1,0 +1,38 @@
+#pragma once
+// ORB-SLAM2's loop detector on the bag-of-words place database (LoopClosing::DetectLoop and
+// KeyFrameDatabase::DetectLoopCandidates): candidates score at least as high as the keyframe's
+// least similar covisible neighbour, share at least 0.8 of the most shared words, and are
+// grouped with their covisible neighbours by accumulated score; a candidate is handed on only
+// when its group was consistent with candidate groups of the previous keyframes three times.
+
+#include <set>
+#include <vector>
+
+#include "hgi/slam/closing/closing_settings.h"
+#include "hgi/slam/closing/loop_candidate_source.h"
+
+namespace hgi::slam {
+
+class BowPlaceRecognizer;
+
+class OrbLoopSource : public LoopCandidateSource {
+ public:
+  OrbLoopSource(const BowPlaceRecognizer& place, OrbLoopSourceSettings settings = {});
+  std::string name() const override { return "orb (bag of words)"; }
+  std::vector<LoopCandidate> candidates(const std::shared_ptr<KeyFrame>& keyframe) override;
+
+  /// Candidates before the consistency check (DetectLoopCandidates), for tests.
+  std::vector<LoopCandidate> rawCandidates(const std::shared_ptr<KeyFrame>& keyframe) const;
+
+ private:
+  struct ConsistentGroup {
+    std::set<std::uint64_t> keyframes;
+    int consistency = 0;
+  };
+
+  const BowPlaceRecognizer& place_;
+  OrbLoopSourceSettings settings_;
+  std::vector<ConsistentGroup> groups_;  ///< mvConsistentGroups
+};
+
+}  // namespace hgi::slam

@@ -1,0 +1,42 @@
+#pragma once
+// Pose-graph optimisation over Sim(3) (ORB-SLAM2's OptimizeEssentialGraph core) with Ceres.
+// Nodes are world-to-camera similarities S_iw; an edge (i, j) carries the measured relative
+// similarity S_ji = S_jw S_iw^-1 and the residual is the 7-vector log(S_ji S_iw S_jw^-1), as
+// g2o's EdgeSim3, with identity information.
+
+#include <cstddef>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "hgi/geometry/se3.h"
+
+namespace hgi::slam {
+
+/// The Sim(3) logarithm (omega, upsilon, sigma): rotation vector, translation part through the
+/// inverse of the left Jacobian, log of the scale (g2o's Sim3::log order).
+Eigen::Matrix<double, 7, 1> Sim3Log(const geometry::Sim3& S);
+
+struct PoseGraphEdge {
+  std::size_t i = 0, j = 0;
+  geometry::Sim3 S_ji;  ///< measured S_jw S_iw^-1
+};
+
+struct PoseGraph {
+  std::vector<geometry::Sim3> nodes;  ///< S_iw
+  std::vector<bool> fixed;
+  std::vector<PoseGraphEdge> edges;
+};
+
+struct PoseGraphSettings {
+  int iterations = 20;  ///< ORB-SLAM2's optimizer.optimize(20)
+  int threads = 1;
+};
+
+/// Levenberg-Marquardt on every node not fixed; returns the final cost (half the squared norm
+/// of every residual).
+double OptimizePoseGraph(PoseGraph& graph, const PoseGraphSettings& settings = {});
+/// Half the squared norm of every edge residual at the current nodes.
+double PoseGraphCost(const PoseGraph& graph);
+
+}  // namespace hgi::slam

@@ -1,0 +1,79 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "hgi/slam/closing/pose_graph.h"
+
+namespace hgi::slam {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+TEST(Sim3Log, MatchesItsParts) {
+  // Pure scale and pure rotation have closed-form logarithms.
+  const auto scale = Sim3Log(geometry::Sim3(Eigen::Quaterniond::Identity(), Eigen::Vector3d::Zero(), 2.0));
+  EXPECT_NEAR(scale[6], std::log(2.0), 1e-12);
+  EXPECT_NEAR(scale.head<6>().norm(), 0, 1e-12);
+  const Eigen::Vector3d axis = Eigen::Vector3d(1, 2, 3).normalized();
+  const auto rot = Sim3Log(geometry::Sim3(Eigen::Quaterniond(Eigen::AngleAxisd(0.4, axis)),
+                                          Eigen::Vector3d::Zero(), 1.0));
+  EXPECT_LT((rot.head<3>() - 0.4 * axis).norm(), 1e-12);
+  // Pure translation: upsilon is the translation.
+  const auto tr = Sim3Log(geometry::Sim3(Eigen::Quaterniond::Identity(), Eigen::Vector3d(1, -2, 3), 1.0));
+  EXPECT_LT((tr.segment<3>(3) - Eigen::Vector3d(1, -2, 3)).norm(), 1e-12);
+}
+
+// World-to-camera similarity of a camera at `position` looking along the circle's tangent.
+geometry::Sim3 CameraOnCircle(double angle, double radius) {
+  const Eigen::Vector3d c(radius * std::cos(angle), 0, radius * std::sin(angle));
+  const Eigen::Matrix3d R_wc = Eigen::AngleAxisd(-angle, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const geometry::SE3 T_wc(R_wc, c);
+  return geometry::Sim3(T_wc.inverse());
+}
+
+double PositionRmse(const PoseGraph& graph, const std::vector<geometry::Sim3>& truth) {
+  double sum = 0;
+  for (std::size_t i = 0; i < truth.size(); ++i)
+    sum += (graph.nodes[i].inverse().translation() - truth[i].inverse().translation()).squaredNorm();
+  return std::sqrt(sum / static_cast<double>(truth.size()));
+}
+
+TEST(PoseGraph, ClosesASyntheticDriftingLoop) {
+  // 80 cameras around a 50 m circle. Odometry shrinks its scale by 1% a step and turns 0.1
+  // degree too far (monocular scale drift); the loop edge from the last camera to the first
+  // carries the true relative similarity, as a verified loop does.
+  const int n = 80;
+  const double radius = 50;
+  std::vector<geometry::Sim3> truth;
+  for (int i = 0; i < n; ++i) truth.push_back(CameraOnCircle(2 * kPi * i / n, radius));
+  const geometry::Sim3 drift_step(
+      Eigen::Quaterniond(Eigen::AngleAxisd(0.1 * kPi / 180, Eigen::Vector3d::UnitY())),
+      Eigen::Vector3d::Zero(), 0.99);
+  PoseGraph graph;
+  graph.nodes.push_back(truth[0]);
+  for (int i = 1; i < n; ++i) {
+    // S_ji (true relative motion from i-1 to i), corrupted by the drift.
+    const geometry::Sim3 S_rel = truth[i] * truth[i - 1].inverse();
+    const geometry::Sim3 measured = drift_step * S_rel;
+    graph.nodes.push_back(measured * graph.nodes.back());
+    graph.edges.push_back({static_cast<std::size_t>(i - 1), static_cast<std::size_t>(i), measured});
+  }
+  graph.fixed.assign(n, false);
+  graph.fixed[0] = true;
+  graph.edges.push_back({static_cast<std::size_t>(n - 1), 0, truth[0] * truth[n - 1].inverse()});
+
+  const double before = PositionRmse(graph, truth);
+  const double cost_before = PoseGraphCost(graph);
+  const double cost_after = OptimizePoseGraph(graph);
+  const double after = PositionRmse(graph, truth);
+  std::printf("drifting loop: position RMSE %.3f m -> %.3f m (factor %.1f), cost %.4g -> %.4g\n",
+              before, after, before / after, cost_before, cost_after);
+  EXPECT_GT(before, 5.0);
+  // The correction removes at least 80% of the error (the drift spreads evenly over the loop).
+  EXPECT_LT(after, before / 5);
+  EXPECT_LT(cost_after, 0.01 * cost_before);
+}
+
+}  // namespace
+}  // namespace hgi::slam
