@@ -173,6 +173,10 @@ LoopVerification LoopClosing::verify(const std::shared_ptr<KeyFrame>& keyframe,
     t.matches = SearchKeyFrames(*keyframe, *c.keyframe, place_.triangulationGroups(*keyframe, *c.keyframe),
                                 settings_.bow_nn_ratio, true, matcher_);
     for (const auto& p : t.matches) t.bow_matches += p != nullptr;
+    spdlog::debug("loop candidate for keyframe {} (frame {}): keyframe {} (frame {}), score {:.4f}, "
+                  "{} BoW matches",
+                  keyframe->id, keyframe->frame_id, c.keyframe->id, c.keyframe->frame_id, c.score,
+                  t.bow_matches);
     if (t.bow_matches < settings_.min_bow_matches) {
       ++counts.few_bow_matches;
       continue;
@@ -277,7 +281,7 @@ void LoopClosing::correct(const std::shared_ptr<KeyFrame>& keyframe, LoopVerific
   ThreadCpuTimer timer;
   // A global BA of an earlier loop is outdated now.
   stopGlobalBA();
-  const auto pause = mapping_.pause();
+  auto pause = mapping_.pause();
   std::unique_lock map_lock(map_.update_mutex);
 
   keyframe->updateConnections();
@@ -358,6 +362,7 @@ void LoopClosing::correct(const std::shared_ptr<KeyFrame>& keyframe, LoopVerific
   keyframe->addLoopEdge(loop.matched);
   const double graph_ms = graph_timer.elapsedMs();
   map_lock.unlock();
+  pause.unlock();  // local mapping goes on; the global BA pauses it again to write its result
 
   LoopRecord& r = loop.record;
   r.query_keyframe = keyframe->id;
