@@ -151,10 +151,10 @@ void Run(const RunOptions& o) {
     const auto c = closing->counts();
     std::printf(
         "loops (%s): %zu accepted of %d queries with candidates (%d candidates: %d few BoW "
-        "matches, %d RANSAC failed, %d few Sim(3) inliers, %d few projected matches); %d global "
-        "BA finished, %d interrupted\n",
+        "matches, %d RANSAC failed, %d few Sim(3) inliers, %d few projected matches, %d "
+        "implausible corrections); %d global BA finished, %d interrupted\n",
         closing->sourceName().c_str(), loops.size(), c.with_candidates, c.candidates,
-        c.few_bow_matches, c.ransac_failed, c.few_inliers, c.few_projected,
+        c.few_bow_matches, c.ransac_failed, c.few_inliers, c.few_projected, c.implausible,
         closing->globalBAsFinished(), closing->globalBAsInterrupted());
   }
   std::printf("peak memory %.0f MB; outputs in %s\n", summary.peak_memory_mb, o.out.c_str());

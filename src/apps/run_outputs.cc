@@ -77,13 +77,13 @@ void WriteLoops(const std::string& path, const std::vector<slam::LoopRecord>& lo
   const bool with_gt = !gt.empty() && source.groundTruthFrames().size() == source.size() &&
                        gt.poses.size() == source.size();
   out << "query_keyframe,matched_keyframe,query_frame,matched_frame,query_timestamp,bow_matches,"
-         "sim3_inliers,projected_matches,scale,correction_ms,essential_graph_ms,essential_nodes,"
+         "sim3_inliers,projected_matches,scale,correction_moved,keyframe_path,correction_ms,essential_graph_ms,essential_nodes,"
          "essential_edges,ground_truth_distance_m\n";
   for (const auto& l : loops) {
     out << l.query_keyframe << ',' << l.matched_keyframe << ',' << l.query_frame << ','
         << l.matched_frame << ',' << std::fixed << l.query_timestamp << ',' << l.bow_matches << ','
         << l.sim3_inliers << ',' << l.projected_matches << ',' << l.scale << ','
-        << l.correction_ms << ',' << l.essential_graph_ms << ',' << l.essential_nodes << ','
+        << l.correction_m << ',' << l.travel << ',' << l.correction_ms << ',' << l.essential_graph_ms << ',' << l.essential_nodes << ','
         << l.essential_edges << ',';
     if (with_gt && l.query_frame < gt.poses.size() && l.matched_frame < gt.poses.size())
       out << (gt.poses[l.query_frame].pose.translation() -
@@ -182,6 +182,7 @@ std::optional<AteReport> WriteRunOutputs(const std::string& dir, const slam::Sys
                   {"rejected_ransac", c.ransac_failed},
                   {"rejected_few_sim3_inliers", c.few_inliers},
                   {"rejected_few_projected_matches", c.few_projected},
+                  {"rejected_implausible_correction", c.implausible},
                   {"global_ba_finished", closing->globalBAsFinished()},
                   {"global_ba_interrupted", closing->globalBAsInterrupted()}};
   }

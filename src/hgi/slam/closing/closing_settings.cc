@@ -16,6 +16,8 @@ LoopClosingSettings LoopClosingSettings::FromSettings(const io::Settings& s) {
   o.min_bow_matches = s.getInt("LoopClosing.minBowMatches", o.min_bow_matches);
   o.min_sim3_inliers = s.getInt("LoopClosing.minSim3Inliers", o.min_sim3_inliers);
   o.min_projected_matches = s.getInt("LoopClosing.minProjectedMatches", o.min_projected_matches);
+  o.max_correction_per_travel =
+      s.getDouble("LoopClosing.maxCorrectionPerTravel", o.max_correction_per_travel);
   o.essential_min_weight = s.getInt("LoopClosing.essentialMinWeight", o.essential_min_weight);
   o.essential_iterations = s.getInt("LoopClosing.essentialIterations", o.essential_iterations);
   o.global_ba_iterations = s.getInt("LoopClosing.globalBAIterations", o.global_ba_iterations);

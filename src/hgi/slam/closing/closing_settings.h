@@ -41,6 +41,11 @@ struct LoopClosingSettings {
   int min_sim3_inliers = 20;        ///< nInliers >= 20 after OptimizeSim3
   float projection_radius = 10.0f;  ///< SearchByProjection(mpCurrentKF, mScw, ..., 10)
   int min_projected_matches = 40;   ///< nTotalMatches >= 40 accepts the loop
+  /// Ours, not ORB-SLAM2's: the correction may move the query keyframe by at most this
+  /// fraction of the path the keyframes travelled since the matched one (drift grows with the
+  /// path; a place that only looks the same, as the renders' repeated facades, is far off).
+  /// 0 turns the check off.
+  double max_correction_per_travel = 0.3;
   // Correction (CorrectLoop, SearchAndFuse, OptimizeEssentialGraph).
   float fuse_radius = 4.0f;          ///< matcher.Fuse(pKF, cvScw, mvpLoopMapPoints, 4, ...)
   float fuse_nn_ratio = 0.8f;        ///< ORBmatcher matcher(0.8)

@@ -266,15 +266,40 @@ LoopVerification LoopClosing::verify(const std::shared_ptr<KeyFrame>& keyframe,
   for (const auto& p : out.current_matches) total += p != nullptr;
   out.record.projected_matches = total;
   out.accepted = total >= settings_.min_projected_matches;
+  out.record.correction_m =
+      (ToSE3(out.S_cw).inverse().translation() - keyframe->cameraCenter()).norm();
+  out.record.travel = keyFramePath(out.matched->id, keyframe->id);
+  const bool implausible =
+      settings_.max_correction_per_travel > 0 &&
+      out.record.correction_m > settings_.max_correction_per_travel * out.record.travel;
+  spdlog::debug("loop verified for keyframe {} with {}: {} projected matches, correction {:.2f} "
+                "over a path of {:.2f}{}",
+                keyframe->id, out.matched->id, total, out.record.correction_m, out.record.travel,
+                implausible ? ": implausible" : "");
+  const bool enough_matches = out.accepted;
+  out.accepted = out.accepted && !implausible;
   release(out.accepted ? out.matched : nullptr);
   if (!out.accepted) out.matched->setErase(map_);
   std::lock_guard lock(records_mutex_);
   counts_.few_bow_matches += counts.few_bow_matches;
   counts_.ransac_failed += counts.ransac_failed;
   counts_.few_inliers += counts.few_inliers;
-  counts_.few_projected += !out.accepted;
+  counts_.few_projected += !enough_matches;
+  counts_.implausible += enough_matches && implausible;
   counts_.accepted += out.accepted;
   return out;
+}
+
+double LoopClosing::keyFramePath(std::uint64_t first, std::uint64_t last) const {
+  double path = 0;
+  std::optional<Eigen::Vector3d> previous;
+  for (const auto& kf : map_.keyFrames()) {
+    if (kf->id < first || kf->id > last || kf->isBad()) continue;
+    const Eigen::Vector3d c = kf->cameraCenter();
+    if (previous) path += (c - *previous).norm();
+    previous = c;
+  }
+  return path;
 }
 
 void LoopClosing::correct(const std::shared_ptr<KeyFrame>& keyframe, LoopVerification& loop) {
@@ -379,10 +404,11 @@ void LoopClosing::correct(const std::shared_ptr<KeyFrame>& keyframe, LoopVerific
   essential_timing_.add(graph_ms);
   spdlog::info(
       "loop: keyframe {} (frame {}) with keyframe {} (frame {}): {} BoW matches, {} Sim(3) "
-      "inliers, {} projected matches, scale {:.3f}, {} fused; correction {:.0f} ms, essential "
-      "graph {:.0f} ms ({} nodes, {} edges, cost {:.3g} -> {:.3g})",
+      "inliers, {} projected matches, scale {:.3f}, moved {:.2f} over a path of {:.1f}, {} fused; "
+      "correction {:.0f} ms, essential graph {:.0f} ms ({} nodes, {} edges, cost {:.3g} -> {:.3g})",
       r.query_keyframe, r.query_frame, r.matched_keyframe, r.matched_frame, r.bow_matches,
-      r.sim3_inliers, r.projected_matches, r.scale, fused, correction_ms, graph_ms, stats.nodes,
+      r.sim3_inliers, r.projected_matches, r.scale, r.correction_m, r.travel, fused,
+      correction_ms, graph_ms, stats.nodes,
       stats.edges, stats.initial_cost, stats.final_cost);
   {
     std::lock_guard lock(records_mutex_);

@@ -43,6 +43,8 @@ struct LoopRecord {
   int sim3_inliers = 0;       ///< after the Sim(3) optimisation
   int projected_matches = 0;  ///< with the loop's map points projected (the acceptance count)
   double scale = 1;           ///< scale of the correction at the query keyframe
+  double correction_m = 0;    ///< how far the correction moves the query keyframe (map units)
+  double travel = 0;          ///< keyframe path from the matched keyframe to the query
   double correction_ms = 0, essential_graph_ms = 0;
   std::size_t essential_nodes = 0, essential_edges = 0;
 };
@@ -51,6 +53,7 @@ struct LoopRecord {
 struct LoopVerificationCounts {
   int queries = 0, with_candidates = 0, candidates = 0;
   int few_bow_matches = 0, ransac_failed = 0, few_inliers = 0, few_projected = 0, accepted = 0;
+  int implausible = 0;  ///< correction too large for the path travelled
 };
 
 /// What verifying one keyframe's candidates found.
@@ -101,6 +104,8 @@ class LoopClosing {
   void run();
   void process(const std::shared_ptr<KeyFrame>& keyframe);
   void correct(const std::shared_ptr<KeyFrame>& keyframe, LoopVerification& loop);
+  /// Path length through the keyframes with ids from `first` to `last`.
+  double keyFramePath(std::uint64_t first, std::uint64_t last) const;
   void startGlobalBA(std::uint64_t loop_id);
   void runGlobalBA(std::uint64_t loop_id);
   void stopGlobalBA();
