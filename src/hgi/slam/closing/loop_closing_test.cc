@@ -67,7 +67,7 @@ BowPlaceSettings TestBowSettings() {
   return s;
 }
 
-LoopRun RunLoop(bool close_loops, std::size_t frames) {
+LoopRun RunLoop(bool close_loops, std::size_t frames, bool sequential = true) {
   LoopRun r;
   sim::SimSettings settings;
   settings.seed = 1;
@@ -77,7 +77,7 @@ LoopRun RunLoop(bool close_loops, std::size_t frames) {
   auto place = std::make_unique<BowPlaceRecognizer>(TestVocabulary(), TestBowSettings());
   std::unique_ptr<LoopCandidateSource> source;
   if (close_loops) source = std::make_unique<OrbLoopSource>(*place);
-  r.system = std::make_unique<System>(HalfKitti(), SlamSettings{}, SystemOptions{true},
+  r.system = std::make_unique<System>(HalfKitti(), SlamSettings{}, SystemOptions{sequential},
                                       std::move(place), std::move(source));
   auto context = r.sim->makeContext();
   r.frames = std::min(frames, r.sim->frameCount());
@@ -137,6 +137,23 @@ TEST(LoopClosing, ClosesARenderedLoopEndToEnd) {
   EXPECT_GE(r.system->loopClosing()->globalBAsFinished(), 1);
   // Without loop closing this run ends at 0.3% (measured: 0.32% over 320 frames).
   EXPECT_LT(r.ate, 0.002 * r.length);
+}
+
+TEST(LoopClosing, ClosesTheLoopInItsOwnThread) {
+  // Local mapping, loop closing and the global BA in their own threads (under ThreadSanitizer
+  // with scripts/tsan.sh); timing decides when the loop is found, so only the outcome is fixed.
+  const LoopRun r = RunLoop(true, kFrames, false);
+  const auto loops = r.system->loopClosing()->loops();
+  std::printf("threaded: %zu loops, %d global BA finished, %d interrupted; ATE %.3f%%\n",
+              loops.size(), r.system->loopClosing()->globalBAsFinished(),
+              r.system->loopClosing()->globalBAsInterrupted(), 100 * r.ate / r.length);
+  ASSERT_GE(loops.size(), 1u);
+  const auto& truth = r.sim->groundTruth().poses;
+  for (const auto& l : loops)
+    EXPECT_LT((truth[l.query_frame].pose.translation() - truth[l.matched_frame].pose.translation())
+                  .norm(),
+              10.0);
+  EXPECT_LT(r.ate, 0.005 * r.length);
 }
 
 TEST(LoopClosing, VerificationRejectsACandidateFromAnotherPlace) {
