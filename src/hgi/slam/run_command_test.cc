@@ -47,6 +47,9 @@ TEST(RunCommand, BadInputGivesOneLineAndExitCode2) {
   EXPECT_EQ(hgi::testing::RunHgiSlam("run " + dir.file("missing"), &log), 2) << log;
   EXPECT_EQ(hgi::testing::RunHgiSlam("run " + dir.file("missing") + " --loop orb", &log), 2) << log;
   EXPECT_NE(log.find("--loop"), std::string::npos) << log;
+  // Loop closing with the ORB detector needs a vocabulary; the HGI detectors come later.
+  EXPECT_NE(log.find("vocabulary"), std::string::npos) << log;
+  EXPECT_EQ(hgi::testing::RunHgiSlam("run " + dir.file("missing") + " --loop hgi", &log), 2) << log;
 }
 
 }  // namespace
