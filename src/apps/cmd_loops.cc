@@ -41,6 +41,8 @@ struct LoopsOptions {
   double storage_threshold = -1, orb_storage_threshold = -1, quantile = -1;
   double geometric_normaliser = -1, salient_normaliser = -1;
   int window = -1, orb_consistency = -1;
+  bool verify = false, no_verify = false;
+  int min_inliers = -1, verify_candidates = -1;
   std::string normaliser;
 };
 
@@ -69,6 +71,12 @@ loop::LoopSettings DetectorSettings(const LoopsOptions& o, const io::Settings& s
   if (o.orb_threshold >= 0) s.orb.threshold = o.orb_threshold;
   if (o.orb_storage_threshold >= 0) s.orb.storage_threshold = o.orb_storage_threshold;
   if (o.orb_consistency >= 0) s.orb.consistency = o.orb_consistency;
+  loop::VerificationSettings v = s.verification();
+  if (o.verify) v.enabled = true;
+  if (o.no_verify) v.enabled = false;
+  if (o.min_inliers >= 0) v.min_inliers = o.min_inliers;
+  if (o.verify_candidates >= 0) v.candidates = static_cast<std::size_t>(o.verify_candidates);
+  s.setVerification(v);
   s.validate("loops options");
   return s;
 }
@@ -97,7 +105,14 @@ nlohmann::json SettingsJson(const loop::LoopSettings& s) {
             {"consistency", s.orb.consistency},
             {"min_common_words_ratio", s.orb.min_common_words_ratio},
             {"min_accumulated_ratio", s.orb.min_accumulated_ratio},
-            {"group_neighbours", s.orb.group_neighbours}}}};
+            {"group_neighbours", s.orb.group_neighbours}}},
+          {"verification",
+           {{"enabled", s.verification().enabled},
+            {"modes", "geometric, salient, hgi"},
+            {"candidates", s.verification().candidates},
+            {"min_inliers", s.verification().min_inliers},
+            {"ratio", s.verification().ratio},
+            {"ransac_threshold_px", s.verification().ransac_threshold_px}}}};
 }
 
 std::uint64_t FileSize(const std::string& path) {
@@ -108,7 +123,8 @@ std::uint64_t FileSize(const std::string& path) {
 
 // The HGI frames' bags of words: from the cache when it was made the same way, else computed.
 std::vector<loop::LoopWordsRecord> ComputeWords(const LoopsOptions& o, io::FrameSource& source,
-                                                const io::Settings& settings, std::string* backends,
+                                                const io::Settings& settings, bool keep_features,
+                                                std::string* backends,
                                                 loop::LoopVocabularies* vocabularies_out) {
   feature::HgiFeatureSettings hs = feature::HgiFeatureSettings::FromSettings(settings);
   if (o.width >= 0)
@@ -133,19 +149,24 @@ std::vector<loop::LoopWordsRecord> ComputeWords(const LoopsOptions& o, io::Frame
                           "; " + saliency.backend->name() + "; orb " +
                           std::to_string(FileSize(vocabularies.files.front())) + "; " +
                           vocabularies.description;
+  // Words kept with the verification features serve runs with and without verification.
+  const std::string key_with_features = key + "; verification features";
   const std::string cache = (fs::path(o.out) / "loop_words.bin").string();
   if (!o.no_cache) {
-    if (auto records = loop::ReadLoopWordsFile(cache, key)) {
-      spdlog::info("bags of words of {} HGI frames from {}", records->size(), cache);
-      return std::move(*records);
+    for (const std::string& k : {key_with_features, key}) {
+      if (keep_features && k == key) break;
+      if (auto records = loop::ReadLoopWordsFile(cache, k)) {
+        spdlog::info("bags of words of {} HGI frames from {}", records->size(), cache);
+        return std::move(*records);
+      }
     }
   }
   spdlog::info("geometric features: {}", geometric.description);
   spdlog::info("saliency: {}", saliency.description);
   feature::HgiFeatureExtractor features(hs, std::move(geometric.backend), std::move(saliency.backend));
   loop::LoopWordsExtractor extractor(std::move(features),
-                                     feature::OrbExtractor(feature::OrbSettings::FromSettings(settings)),
-                                     std::move(vocabularies));
+                                     feature::OrbSettings::FromSettings(settings),
+                                     std::move(vocabularies), keep_features);
   std::vector<loop::LoopWordsRecord> records;
   ProgressBar progress("features", frames);
   for (std::size_t i = 0; i < frames; ++i) {
@@ -154,7 +175,7 @@ std::vector<loop::LoopWordsRecord> ComputeWords(const LoopsOptions& o, io::Frame
     progress.update(i + 1);
   }
   progress.finish();
-  loop::WriteLoopWordsFile(cache, key, records);
+  loop::WriteLoopWordsFile(cache, keep_features ? key_with_features : key, records);
   return records;
 }
 
@@ -195,7 +216,8 @@ void RunLoopsCommand(const LoopsOptions& o) {
   std::string backends;
   loop::LoopVocabularies vocabularies;
   const std::vector<loop::LoopWordsRecord> records =
-      ComputeWords(o, *source, settings, &backends, &vocabularies);
+      ComputeWords(o, *source, settings, detector_settings.verification().enabled, &backends,
+                   &vocabularies);
   settings.warnUnknownKeys();
 
   std::vector<ModeRun> runs;
@@ -308,6 +330,11 @@ void RegisterLoopsCommand(CLI::App& app) {
   cmd->add_option("--salient-normaliser", o->salient_normaliser, "Constant s_hat, salient");
   cmd->add_option("--quantile", o->quantile, "Running-quantile normaliser's quantile");
   cmd->add_option("--orb-consistency", o->orb_consistency, "ORB consistent queries in a row");
+  cmd->add_flag("--verify", o->verify,
+                "Geometric verification of the top candidates (geometric, salient, hgi modes)");
+  cmd->add_flag("--no-verify", o->no_verify, "No geometric verification, whatever the settings say");
+  cmd->add_option("--min-inliers", o->min_inliers, "Verification: fundamental-matrix inliers");
+  cmd->add_option("--verify-candidates", o->verify_candidates, "Verification: top candidates");
   AddSequenceOptions(cmd, &o->sequence);
   cmd->callback([o] { RunLoopsCommand(*o); });
 }

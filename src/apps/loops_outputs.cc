@@ -54,12 +54,14 @@ const std::vector<std::pair<std::string, std::vector<std::string>>>& GroupedStag
 void WriteQueriesCsv(const std::string& path, const std::vector<loop::LoopQuery>& queries) {
   auto out = OpenCsv(path);
   out << "query_frame,match_frame,score,geometric_score,salient_score,geometric_distance,"
-         "salient_distance,eligible,accepted,stored,similarity_to_last_stored\n";
+         "salient_distance,eligible,accepted,stored,similarity_to_last_stored,inliers,"
+         "verified_candidates\n";
   for (const auto& q : queries)
     out << q.frame << ',' << q.match << ',' << Number(q.score) << ',' << Number(q.geometric_score)
         << ',' << Number(q.salient_score) << ',' << Number(q.geometric_distance) << ','
         << Number(q.salient_distance) << ',' << q.eligible << ',' << q.accepted << ',' << q.stored
-        << ',' << Number(q.similarity_to_last_stored) << '\n';
+        << ',' << Number(q.similarity_to_last_stored) << ',' << q.inliers << ','
+        << q.verified_candidates << '\n';
   if (!out) throw InputError(path, "write failed");
 }
 
@@ -118,6 +120,11 @@ nlohmann::json TimingJson(const std::vector<loop::LoopWordsRecord>& records,
     std::vector<double> v(run.query_ms.begin() + static_cast<long>(std::min(first, run.query_ms.size())),
                           run.query_ms.end());
     grouped["query + scoring, " + loop::ToString(run.mode)] = summary(v);
+    std::vector<double> verification;
+    for (std::size_t i = first; i < run.queries.size(); ++i)
+      verification.push_back(run.queries[i].times.ms("verification"));
+    grouped["verification (part of the " + loop::ToString(run.mode) + " query)"] =
+        summary(verification);
     if (run.mode == loop::LoopMode::kHgi) {
       std::vector<double> fusion;
       for (std::size_t i = first; i < run.queries.size(); ++i)

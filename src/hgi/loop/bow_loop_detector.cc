@@ -7,7 +7,8 @@ namespace hgi::loop {
 
 BowLoopDetector::BowLoopDetector(LoopMode mode, bow::Scoring scoring,
                                  const BowLoopSettings& settings)
-    : mode_(mode), settings_(settings), model_(scoring, settings.normaliser), gate_(settings.gating) {
+    : mode_(mode), settings_(settings), model_(scoring, settings.normaliser), gate_(settings.gating),
+      verifier_(settings.verification) {
   if (mode != LoopMode::kGeometric && mode != LoopMode::kSalient)
     throw std::invalid_argument("BowLoopDetector: mode must be geometric or salient");
 }
@@ -25,19 +26,29 @@ LoopQuery BowLoopDetector::process(const LoopWords& words) {
   double best_raw = 0;
   if (stored >= settings_.gating.temporal_window) {
     const auto max_entry = static_cast<bow::EntryId>(stored - settings_.gating.temporal_window);
+    std::size_t verified = 0;
     for (const auto& r : model_.candidates(query, settings_.candidates, max_entry)) {
       best_raw = std::max(best_raw, r.score);
-      if (!gate_.admits(stored, r.entry)) continue;
-      // Results come highest score first: the first admitted one is the best.
+      if (!gate_.admits(stored, r.entry) || verified >= verifier_.candidates()) continue;
+      // Results come highest score first: the first admitted (and verified) one is the best.
+      VerificationResult v;
+      if (verifier_.enabled()) {
+        ScopedStage verification(&q.times, "verification");
+        v = verifier_.verify(words.features, r.entry);
+        ++q.verified_candidates;
+      }
+      const bool eligible = !verifier_.enabled() || verifier_.passes(v);
+      if (verified++ > 0 && !eligible) continue;  // the first candidate is shown even unverified
       const double d = model_.distance(r.score);
       q.match = static_cast<long>(frames_[r.entry]);
       q.score = FusionKernel(d);
       (mode_ == LoopMode::kGeometric ? q.geometric_score : q.salient_score) = r.score;
       (mode_ == LoopMode::kGeometric ? q.geometric_distance : q.salient_distance) = d;
-      q.eligible = true;
-      q.accepted = q.score > settings_.threshold;
+      q.eligible = eligible;
+      q.inliers = verifier_.enabled() && eligible ? v.inliers : -1;
+      q.accepted = eligible && q.score > settings_.threshold;
       if (q.accepted) gate_.markClosed(r.entry);
-      break;
+      if (eligible) break;
     }
   }
   std::optional<double> to_last;
@@ -47,6 +58,7 @@ LoopQuery BowLoopDetector::process(const LoopWords& words) {
   q.similarity_to_last_stored = to_last.value_or(-1);
   if (gate_.shouldStore(to_last)) {
     model_.add(query);
+    verifier_.store(words.features);
     frames_.push_back(words.frame);
     q.stored = true;
   }

@@ -18,6 +18,8 @@ struct BowLoopSettings {
   NormaliserSettings normaliser;
   GatingSettings gating;
   std::size_t candidates = 50;  ///< top database results examined (DLoopDetector: 50)
+  /// Geometric verification of the top candidates (off: the best candidate).
+  VerificationSettings verification;
 };
 
 class BowLoopDetector : public LoopDetector {
@@ -36,6 +38,7 @@ class BowLoopDetector : public LoopDetector {
   BowLoopSettings settings_;
   ModelDatabase model_;
   CandidateGate gate_;
+  CandidateVerifier verifier_;
   std::vector<std::size_t> frames_;
 };
 

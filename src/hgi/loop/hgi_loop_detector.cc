@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <set>
+#include <vector>
 
 namespace hgi::loop {
 
@@ -10,7 +11,8 @@ HgiLoopDetector::HgiLoopDetector(bow::Scoring geometric_scoring, bow::Scoring sa
     : settings_(settings),
       geometric_(geometric_scoring, settings.geometric_normaliser),
       salient_(salient_scoring, settings.salient_normaliser),
-      gate_(settings.gating) {}
+      gate_(settings.gating),
+      verifier_(settings.verification) {}
 
 double HgiLoopDetector::storageSimilarity(const LoopWords& words, bow::EntryId entry) const {
   const double dg = geometric_.constantDistance(geometric_.score(words.geometric, entry));
@@ -38,24 +40,47 @@ LoopQuery HgiLoopDetector::process(const LoopWords& words) {
       union_of_candidates.insert(r.entry);
       best_salient = std::max(best_salient, r.score);
     }
-    ScopedStage fusion(&q.times, "fusion");
-    double best = -1;
-    for (bow::EntryId e : union_of_candidates) {
-      if (!gate_.admits(stored, e)) continue;
-      const double sg = geometric_.score(words.geometric, e);
-      const double ss = salient_.score(words.salient, e);
-      const double dg = geometric_.distance(sg), ds = salient_.distance(ss);
-      const double s = FuseDistances(ds, dg, settings_.fusion);
-      if (s <= best) continue;  // ties: the older entry (visited first) wins
-      best = s;
-      q.match = static_cast<long>(frames_[e]);
-      q.score = s;
-      q.geometric_score = sg;
-      q.salient_score = ss;
-      q.geometric_distance = dg;
-      q.salient_distance = ds;
-      q.eligible = true;
-      q.accepted = s > settings_.fusion.threshold;
+    struct Scored {
+      bow::EntryId entry;
+      double s, sg, ss, dg, ds;
+    };
+    std::vector<Scored> scored;
+    {
+      ScopedStage fusion(&q.times, "fusion");
+      for (bow::EntryId e : union_of_candidates) {  // ascending: older entries first
+        if (!gate_.admits(stored, e)) continue;
+        const double sg = geometric_.score(words.geometric, e);
+        const double ss = salient_.score(words.salient, e);
+        const double dg = geometric_.distance(sg), ds = salient_.distance(ss);
+        scored.push_back({e, FuseDistances(ds, dg, settings_.fusion), sg, ss, dg, ds});
+      }
+      // Highest s first; ties: the older entry (visited first) wins.
+      std::stable_sort(scored.begin(), scored.end(),
+                       [](const Scored& a, const Scored& b) { return a.s > b.s; });
+    }
+    const auto report = [&](const Scored& c, bool eligible) {
+      q.match = static_cast<long>(frames_[c.entry]);
+      q.score = c.s;
+      q.geometric_score = c.sg;
+      q.salient_score = c.ss;
+      q.geometric_distance = c.dg;
+      q.salient_distance = c.ds;
+      q.eligible = eligible;
+      q.accepted = eligible && c.s > settings_.fusion.threshold;
+    };
+    if (!scored.empty() && !verifier_.enabled()) report(scored.front(), true);
+    if (!scored.empty() && verifier_.enabled()) {
+      ScopedStage verification(&q.times, "verification");
+      report(scored.front(), false);  // unverified: shown, never a loop
+      const std::size_t n = std::min(scored.size(), verifier_.candidates());
+      for (std::size_t i = 0; i < n; ++i) {
+        const VerificationResult r = verifier_.verify(words.features, scored[i].entry);
+        ++q.verified_candidates;
+        if (!verifier_.passes(r)) continue;
+        report(scored[i], true);
+        q.inliers = r.inliers;
+        break;
+      }
     }
     if (q.accepted) {
       const auto it = std::find(frames_.begin(), frames_.end(), static_cast<std::size_t>(q.match));
@@ -68,6 +93,7 @@ LoopQuery HgiLoopDetector::process(const LoopWords& words) {
   if (gate_.shouldStore(to_last)) {
     geometric_.add(words.geometric);
     salient_.add(words.salient);
+    verifier_.store(words.features);
     frames_.push_back(words.frame);
     q.stored = true;
   }

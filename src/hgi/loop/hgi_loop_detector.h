@@ -2,7 +2,8 @@
 // The HGI detector (DESIGN.md section 3): a geometric and a salient bag-of-words database; the
 // union of both databases' top candidates is scored by the fusion formula
 //   s = F(|d_s - d_g|) F(w_s d_s + w_g d_g),
-// the best candidate is a loop when s > s_th. Gating (temporal window, already closed) and the
+// the best candidate is a loop when s > s_th. With verification on, the top candidates by s
+// are verified best first and the first that passes is the one the threshold applies to. Gating (temporal window, already closed) and the
 // storage policy are those of gating.h.
 //
 // The temporal window counts stored frames, not HGI frames: a stopped camera stores nothing
@@ -26,6 +27,8 @@ struct HgiLoopSettings {
   /// Top candidates taken from each database before fusion (ours; DLoopDetector keeps the best
   /// 50 of one database, the union of two such lists is fused here).
   std::size_t candidates_per_model = 50;
+  /// Geometric verification of the top fused candidates (off: the best fused candidate).
+  VerificationSettings verification;
 };
 
 class HgiLoopDetector : public LoopDetector {
@@ -46,6 +49,7 @@ class HgiLoopDetector : public LoopDetector {
   ModelDatabase geometric_;
   ModelDatabase salient_;
   CandidateGate gate_;
+  CandidateVerifier verifier_;
   std::vector<std::size_t> frames_;  ///< frame index of each stored entry
 };
 

@@ -9,6 +9,7 @@
 
 #include "hgi/bow/bow_vector.h"
 #include "hgi/bow/scoring.h"
+#include "hgi/loop/geometric_verification.h"
 #include "hgi/util/stage_timer.h"
 
 namespace hgi::loop {
@@ -19,6 +20,8 @@ struct LoopWords {
   bow::BowVector orb;        ///< ORB features of the centre frame (ORB vocabulary)
   bow::BowVector geometric;  ///< merged geometric set of the triple (SuperPoint or SIFT vocabulary)
   bow::BowVector salient;    ///< salient set of the centre frame (salient vocabulary)
+  /// The merged geometric set itself, for geometric verification (empty when it is off).
+  VerificationFeatures features;
 };
 
 /// A detector's answer for one query.
@@ -37,7 +40,11 @@ struct LoopQuery {
   /// What the storage policy compared: the query's similarity to the last stored frame
   /// (-1: nothing stored yet).
   double similarity_to_last_stored = -1;
-  StageTimes times;       ///< the detector's own stages (the HGI detector: "fusion")
+  /// Geometric verification: inliers of the reported candidate (-1: not verified) and how
+  /// many candidates were verified.
+  int inliers = -1;
+  int verified_candidates = 0;
+  StageTimes times;  ///< the detector's own stages ("fusion", "verification")
 };
 
 enum class LoopMode { kOrb, kGeometric, kSalient, kHgi };

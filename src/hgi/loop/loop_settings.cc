@@ -60,6 +60,12 @@ void LoopSettings::setQuantile(double quantile) {
   hgi.salient_normaliser.quantile = quantile;
 }
 
+void LoopSettings::setVerification(const VerificationSettings& verification) {
+  geometric.verification = verification;
+  salient.verification = verification;
+  hgi.verification = verification;
+}
+
 LoopSettings LoopSettings::FromSettings(const io::Settings& s) {
   LoopSettings o;
   o.setTemporalWindow(static_cast<std::size_t>(
@@ -77,6 +83,14 @@ LoopSettings LoopSettings::FromSettings(const io::Settings& s) {
   o.orb.threshold = s.getDouble("Loop.orb.threshold", o.orb.threshold);
   o.orb.storage_threshold = s.getDouble("Loop.orb.storageThreshold", o.orb.storage_threshold);
   o.orb.consistency = s.getInt("Loop.orb.consistency", o.orb.consistency);
+  VerificationSettings v = o.verification();
+  v.enabled = s.getBool("Loop.verify", v.enabled);
+  v.candidates = static_cast<std::size_t>(
+      s.getInt("Loop.verify.candidates", static_cast<int>(v.candidates)));
+  v.min_inliers = s.getInt("Loop.verify.minInliers", v.min_inliers);
+  v.ratio = s.getDouble("Loop.verify.ratio", v.ratio);
+  v.ransac_threshold_px = s.getDouble("Loop.verify.ransacThreshold", v.ransac_threshold_px);
+  o.setVerification(v);
   return o;
 }
 
@@ -92,6 +106,11 @@ void LoopSettings::validate(const std::string& origin) const {
   }
   check(hgi.fusion.salient_weight >= 0 && hgi.fusion.geometric_weight >= 0,
         "fusion weights must not be negative");
+  const VerificationSettings& v = verification();
+  check(v.candidates >= 1, "geometric verification needs at least 1 candidate");
+  check(v.min_inliers >= 8, "geometric verification needs at least 8 inliers (8-point F)");
+  check(v.ratio > 0 && v.ratio <= 1, "the verification ratio test must be in (0, 1]");
+  check(v.ransac_threshold_px > 0, "the RANSAC threshold must be positive");
   check(orb.consistency >= 0, "the ORB consistency count must not be negative");
 }
 

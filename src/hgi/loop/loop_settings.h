@@ -30,7 +30,8 @@ struct LoopSettings {
   /// The defaults chosen on the training renders (docs/LOOPS.md).
   LoopSettings();
   /// Loop.temporalWindow, Loop.storageThreshold, Loop.normaliser, Loop.geometricNormaliser,
-  /// Loop.salientNormaliser, Loop.quantile, Loop.hgi.threshold, Loop.geometric.threshold,
+  /// Loop.salientNormaliser, Loop.quantile, Loop.verify, Loop.verify.candidates,
+  /// Loop.verify.minInliers, Loop.verify.ratio, Loop.verify.ransacThreshold, Loop.hgi.threshold, Loop.geometric.threshold,
   /// Loop.salient.threshold, Loop.orb.threshold, Loop.orb.storageThreshold,
   /// Loop.orb.consistency.
   static LoopSettings FromSettings(const io::Settings& settings);
@@ -47,6 +48,10 @@ struct LoopSettings {
   void setGeometricNormaliser(double constant);
   void setSalientNormaliser(double constant);
   void setQuantile(double quantile);
+  /// Sets the geometric verification of the geometric, salient and HGI modes (the ORB mode
+  /// keeps its own consistency check).
+  void setVerification(const VerificationSettings& verification);
+  const VerificationSettings& verification() const { return hgi.verification; }
 };
 
 std::unique_ptr<LoopDetector> CreateLoopDetector(LoopMode mode, const LoopSettings& settings,

@@ -51,8 +51,13 @@ LoopVocabularies LoadLoopVocabularies(const std::string& folder, const std::stri
 }
 
 LoopWordsExtractor::LoopWordsExtractor(feature::HgiFeatureExtractor features,
-                                       feature::OrbExtractor orb, LoopVocabularies vocabularies)
-    : features_(std::move(features)), orb_(std::move(orb)), vocabularies_(std::move(vocabularies)) {}
+                                       const feature::OrbSettings& orb,
+                                       LoopVocabularies vocabularies,
+                                       bool keep_features)
+    : features_(std::move(features)),
+      orb_(orb),
+      vocabularies_(std::move(vocabularies)),
+      keep_features_(keep_features) {}
 
 std::optional<LoopWordsRecord> LoopWordsExtractor::addFrame(std::size_t index, const cv::Mat& gray) {
   std::optional<feature::HgiFrame> h = features_.addFrame(index, gray);
@@ -85,6 +90,11 @@ std::optional<LoopWordsRecord> LoopWordsExtractor::addFrame(std::size_t index, c
     if (!h->salient.descriptors.empty())
       r.words.salient = vocabularies_.salient->transform(h->salient.descriptors);
   }
+  if (keep_features_) {
+    const feature::GeometricFeatures& g = h->geometric.features;
+    for (const auto& k : g.keypoints) r.words.features.points.push_back(k.pt);
+    g.descriptors.convertTo(r.words.features.descriptors, CV_32F);
+  }
   return r;
 }
 
@@ -93,7 +103,7 @@ std::optional<LoopWordsRecord> LoopWordsExtractor::addFrame(std::size_t index, c
 namespace {
 
 constexpr char kMagic[8] = {'H', 'G', 'I', 'L', 'O', 'O', 'P', 'W'};
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 2;  // 2: verification features
 
 template <typename T>
 void Put(std::string* out, T value) {
@@ -111,6 +121,18 @@ void PutBow(std::string* out, const bow::BowVector& v) {
     Put<std::uint32_t>(out, e.word);
     Put<double>(out, e.weight);
   }
+}
+
+void PutFeatures(std::string* out, const VerificationFeatures& f) {
+  Put<std::uint32_t>(out, static_cast<std::uint32_t>(f.points.size()));
+  for (const auto& p : f.points) {
+    Put<float>(out, p.x);
+    Put<float>(out, p.y);
+  }
+  const auto cols = static_cast<std::uint32_t>(f.descriptors.empty() ? 0 : f.descriptors.cols);
+  Put<std::uint32_t>(out, cols);
+  for (int r = 0; r < f.descriptors.rows; ++r)
+    out->append(f.descriptors.ptr<char>(r), cols * sizeof(float));
 }
 
 class Reader {
@@ -141,6 +163,23 @@ class Reader {
     }
     return bow::BowVector::FromSorted(std::move(items));
   }
+  VerificationFeatures getFeatures() {
+    VerificationFeatures f;
+    const auto n = get<std::uint32_t>();
+    f.points.resize(n);
+    for (auto& p : f.points) {
+      p.x = get<float>();
+      p.y = get<float>();
+    }
+    const auto cols = get<std::uint32_t>();
+    if (n > 0 && cols > 0) {
+      f.descriptors.create(static_cast<int>(n), static_cast<int>(cols), CV_32F);
+      for (std::uint32_t r = 0; r < n; ++r)
+        for (std::uint32_t c = 0; c < cols; ++c)
+          f.descriptors.at<float>(static_cast<int>(r), static_cast<int>(c)) = get<float>();
+    }
+    return f;
+  }
 
  private:
   void need(std::size_t n) const {
@@ -165,6 +204,7 @@ void WriteLoopWordsFile(const std::string& path, const std::string& key,
     PutBow(&out, r.words.orb);
     PutBow(&out, r.words.geometric);
     PutBow(&out, r.words.salient);
+    PutFeatures(&out, r.words.features);
     Put<std::uint32_t>(&out, static_cast<std::uint32_t>(r.times.stages().size()));
     for (const auto& [stage, ms] : r.times.stages()) {
       PutString(&out, stage);
@@ -202,6 +242,7 @@ std::optional<std::vector<LoopWordsRecord>> ReadLoopWordsFile(const std::string&
     r.words.orb = in.getBow();
     r.words.geometric = in.getBow();
     r.words.salient = in.getBow();
+    r.words.features = in.getFeatures();
     const auto stages = in.get<std::uint32_t>();
     for (std::uint32_t s = 0; s < stages; ++s) {
       const std::string name = in.getString();

@@ -47,8 +47,11 @@ struct LoopWordsRecord {
 
 class LoopWordsExtractor {
  public:
-  LoopWordsExtractor(feature::HgiFeatureExtractor features, feature::OrbExtractor orb,
-                     LoopVocabularies vocabularies);
+  /// `keep_features`: also keep the merged geometric set (LoopWords::features) for
+  /// geometric verification.
+  /// The ORB extractor is built in place (it holds a mutex: not movable).
+  LoopWordsExtractor(feature::HgiFeatureExtractor features, const feature::OrbSettings& orb,
+                     LoopVocabularies vocabularies, bool keep_features = false);
   /// Feeds frame `index` (in order); returns the record when the frame completes a triple.
   std::optional<LoopWordsRecord> addFrame(std::size_t index, const cv::Mat& gray);
 
@@ -56,6 +59,7 @@ class LoopWordsExtractor {
   feature::HgiFeatureExtractor features_;
   feature::OrbExtractor orb_;
   LoopVocabularies vocabularies_;
+  bool keep_features_;
   std::size_t previous_index_ = 0;
   cv::Mat previous_gray_;  ///< the last frame, the centre once the next one completes the triple
 };

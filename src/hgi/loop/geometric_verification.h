@@ -1,0 +1,73 @@
+#pragma once
+// Geometric verification of loop candidates: the query's merged geometric features (SuperPoint,
+// or SIFT without models) are matched to a stored frame's (mutual nearest neighbours that pass
+// the ratio test) and a fundamental matrix is fitted with RANSAC; a candidate whose inlier
+// count reaches `min_inliers` is the same place seen again. Repeated facades share words but
+// not a consistent epipolar geometry, which is what the bag-of-words scores cannot tell apart.
+
+#include <cstddef>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+namespace hgi::loop {
+
+struct VerificationSettings {
+  bool enabled = false;  ///< Loop.verify: off keeps the bag-of-words-only detectors
+  /// Top candidates by score that are verified, best first (ours; chosen on the training
+  /// renders, docs/LOOPS.md).
+  std::size_t candidates = 5;
+  /// Lowe's ratio test, best / second-best descriptor distance (Lowe 2004: 0.8).
+  double ratio = 0.8;
+  /// RANSAC epipolar distance, pixels: ORB-SLAM2's fundamental-matrix test, chi2(1 dof, 95%)
+  /// 3.84 at sigma 1 px, sqrt = 1.96 px.
+  double ransac_threshold_px = 1.96;
+  /// RANSAC confidence (OpenCV's default for findFundamentalMat).
+  double ransac_confidence = 0.99;
+  /// Inliers for a verified candidate (ORB-SLAM2's loop closing needs 20 Sim3 inliers; our
+  /// default chosen on the training renders, docs/LOOPS.md).
+  int min_inliers = 20;
+};
+
+/// The merged geometric features a stored frame keeps for verification.
+struct VerificationFeatures {
+  std::vector<cv::Point2f> points;
+  cv::Mat descriptors;  ///< CV_32F, one L2-normalised row per point
+  /// Memory the features take (points and descriptors).
+  std::size_t bytes() const;
+  bool empty() const { return points.empty(); }
+};
+
+struct VerificationResult {
+  int matches = 0;  ///< mutual nearest neighbours passing the ratio test
+  int inliers = 0;  ///< of those, consistent with the RANSAC fundamental matrix
+};
+
+/// Matches `query` to `candidate` and counts the fundamental-matrix inliers (0 with fewer than
+/// the 8 matches the 8-point estimate needs).
+VerificationResult VerifyPair(const VerificationFeatures& query, const VerificationFeatures& candidate,
+                              const VerificationSettings& settings);
+
+/// The verification stage of a detector: keeps each stored frame's features (when enabled)
+/// and verifies candidates against them. Entries are numbered in storage order, as in the
+/// detectors' databases.
+class CandidateVerifier {
+ public:
+  explicit CandidateVerifier(const VerificationSettings& settings = {}) : settings_(settings) {}
+  bool enabled() const { return settings_.enabled; }
+  /// How many candidates to verify per query (1 when disabled: the best is taken unverified).
+  std::size_t candidates() const { return settings_.enabled ? settings_.candidates : 1; }
+  void store(const VerificationFeatures& features);
+  VerificationResult verify(const VerificationFeatures& query, std::size_t entry) const;
+  bool passes(const VerificationResult& result) const {
+    return result.inliers >= settings_.min_inliers;
+  }
+  /// Memory the stored features take.
+  std::size_t storedBytes() const;
+
+ private:
+  VerificationSettings settings_;
+  std::vector<VerificationFeatures> stored_;
+};
+
+}  // namespace hgi::loop

@@ -1,0 +1,108 @@
+// Geometric verification on rendered frames with the model-free SIFT features: a block driven
+// twice, so a frame of the second lap sees the place of the first lap again (a true revisit),
+// and a frame half a lap away sees other facades drawn from the same texture bank (the
+// repeated-facade confusion the verification is there to reject).
+
+#include "hgi/loop/geometric_verification.h"
+
+#include <gtest/gtest.h>
+
+#include "hgi/feature/superpoint.h"
+#include "hgi/loop/hgi_loop_detector.h"
+#include "hgi/sim/shapes.h"
+#include "hgi/sim/simulator.h"
+#include "hgi/sim/source.h"
+
+namespace hgi::loop {
+namespace {
+
+// SIFT keypoints per frame, as the loop detection's model-free fallback keeps.
+constexpr int kSiftKeypoints = 1000;
+
+class RenderedPairs : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    sim::ShapeSettings shape;
+    shape.laps = 2;
+    shape.block_length = 90;
+    shape.block_width = 60;
+    sim::SimSettings settings;
+    settings.textures.facade_max_size = 256;  // fast rendering, as the simulator tests
+    const sim::Simulator simulator(sim::MakeShapeTrajectory(shape),
+                                   sim::KittiDefaultCamera().scaled(0.5), settings);
+    const std::size_t lap = simulator.frameCount() / 2;
+    auto context = simulator.makeContext();
+    feature::SiftExtractor sift(kSiftKeypoints);
+    const auto features = [&](std::size_t frame) {
+      const feature::GeometricFeatures g = sift.extract(simulator.render(frame, context.get()));
+      VerificationFeatures f;
+      for (const auto& k : g.keypoints) f.points.push_back(k.pt);
+      f.descriptors = g.descriptors.clone();
+      return f;
+    };
+    const std::size_t first = lap / 8;  // along the first long side
+    first_lap_ = features(first);
+    second_lap_ = features(first + lap);
+    elsewhere_ = features(first + lap / 2);  // the other long side of the block
+  }
+  static VerificationFeatures first_lap_, second_lap_, elsewhere_;
+};
+VerificationFeatures RenderedPairs::first_lap_, RenderedPairs::second_lap_,
+    RenderedPairs::elsewhere_;
+
+TEST_F(RenderedPairs, RevisitPassesAndAnotherPlaceFails) {
+  const VerificationSettings settings;
+  ASSERT_GT(first_lap_.points.size(), 100u);
+  const VerificationResult revisit = VerifyPair(second_lap_, first_lap_, settings);
+  const VerificationResult other = VerifyPair(elsewhere_, first_lap_, settings);
+  EXPECT_GE(revisit.inliers, settings.min_inliers)
+      << revisit.matches << " matches, " << revisit.inliers << " inliers";
+  EXPECT_LT(other.inliers, settings.min_inliers)
+      << other.matches << " matches, " << other.inliers << " inliers";
+  EXPECT_LE(revisit.inliers, revisit.matches);
+  EXPECT_GT(first_lap_.bytes(), first_lap_.points.size() * 128 * sizeof(float));
+}
+
+TEST_F(RenderedPairs, TooFewFeaturesGiveNoInliers) {
+  VerificationFeatures few;
+  few.points.assign(first_lap_.points.begin(), first_lap_.points.begin() + 5);
+  few.descriptors = first_lap_.descriptors.rowRange(0, 5).clone();
+  EXPECT_EQ(VerifyPair(few, first_lap_, VerificationSettings{}).inliers, 0);
+}
+
+// Hand-made words that say "same place" for both queries; only the features differ, so the
+// verification alone decides: the true revisit is a loop, the look-alike is not.
+bow::BowVector Place(int p) {
+  std::vector<bow::WordWeight> items;
+  for (int i = 0; i < 50; ++i) items.push_back({static_cast<bow::WordId>(p * 50 + i), 1.0 / 50});
+  return bow::BowVector::FromUnsorted(std::move(items), false);
+}
+
+TEST_F(RenderedPairs, HgiDetectorKeepsOnlyVerifiedCandidates) {
+  HgiLoopSettings settings;
+  settings.verification.enabled = true;
+  const auto words = [](std::size_t frame, int place, const VerificationFeatures& f) {
+    LoopWords w;
+    w.frame = frame;
+    w.geometric = Place(place);
+    w.salient = Place(place);
+    w.features = f;
+    return w;
+  };
+  for (const bool true_revisit : {true, false}) {
+    HgiLoopDetector detector(bow::Scoring::kL1, bow::Scoring::kL1, settings);
+    std::size_t frame = 1;
+    for (int p = 0; p < 20; ++p, frame += 3)
+      detector.process(words(frame, p, p == 3 ? first_lap_ : VerificationFeatures{}));
+    const LoopQuery q = detector.process(words(frame, 3, true_revisit ? second_lap_ : elsewhere_));
+    EXPECT_EQ(q.accepted, true_revisit) << "inliers " << q.inliers;
+    EXPECT_EQ(q.match, 1 + 3 * 3);
+    EXPECT_GE(q.verified_candidates, 1);
+    if (true_revisit) {
+      EXPECT_GE(q.inliers, settings.verification.min_inliers);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace hgi::loop
