@@ -65,6 +65,10 @@ loop::LoopSettings DetectorSettings(const LoopsOptions& o, const io::Settings& s
   if (o.geometric_normaliser >= 0) s.setGeometricNormaliser(o.geometric_normaliser);
   if (o.salient_normaliser >= 0) s.setSalientNormaliser(o.salient_normaliser);
   if (o.quantile >= 0) s.setQuantile(o.quantile);
+  if (o.no_verify) {  // the thresholds chosen without verification, unless given below
+    s.hgi.fusion.threshold = loop::LoopSettings::kUnverifiedHgiThreshold;
+    s.geometric.threshold = s.salient.threshold = loop::LoopSettings::kUnverifiedSingleModelThreshold;
+  }
   if (o.hgi_threshold >= 0) s.hgi.fusion.threshold = o.hgi_threshold;
   if (o.geometric_threshold >= 0) s.geometric.threshold = o.geometric_threshold;
   if (o.salient_threshold >= 0) s.salient.threshold = o.salient_threshold;
@@ -332,7 +336,7 @@ void RegisterLoopsCommand(CLI::App& app) {
   cmd->add_option("--orb-consistency", o->orb_consistency, "ORB consistent queries in a row");
   cmd->add_flag("--verify", o->verify,
                 "Geometric verification of the top candidates (geometric, salient, hgi modes)");
-  cmd->add_flag("--no-verify", o->no_verify, "No geometric verification, whatever the settings say");
+  cmd->add_flag("--no-verify", o->no_verify, "No geometric verification, whatever the settings say (with the thresholds chosen without it)");
   cmd->add_option("--min-inliers", o->min_inliers, "Verification: fundamental-matrix inliers");
   cmd->add_option("--verify-candidates", o->verify_candidates, "Verification: top candidates");
   AddSequenceOptions(cmd, &o->sequence);

@@ -18,9 +18,15 @@ LoopSettings::LoopSettings() {
   // (previous-frame: best F1 0.946, running quantile: 0.38, raw: 0.993 on the block loop).
   // With raw scores s stays in 0.6-0.8, so the paper's 0.82 accepts nothing: the thresholds
   // are the lowest at which the pooled precision of the training renders is at least 95%.
+  // Geometric verification (F-RANSAC on the merged features of the top candidates) is on: on
+  // the training renders it raised HGI's recall at 100% precision from 71.7% to 99.3% (block
+  // loop) and from 10% to 30% (k07s2001).
+  VerificationSettings verification = hgi.verification;
+  verification.enabled = true;
+  setVerification(verification);
   hgi.fusion.threshold = kHgiThreshold;
-  geometric.threshold = kSingleModelThreshold;
-  salient.threshold = kSingleModelThreshold;
+  geometric.threshold = kGeometricThreshold;
+  salient.threshold = kSalientThreshold;
 }
 
 void LoopSettings::setTemporalWindow(std::size_t window) {

@@ -16,8 +16,15 @@ struct LoopSettings {
   // Defaults measured on the training renders (docs/LOOPS.md, "Choosing the defaults").
   static constexpr std::size_t kTemporalWindow = 17;   ///< stored frames (50 frames / 3)
   static constexpr double kStorageThreshold = 0.72;    ///< fused similarity to the last stored
-  static constexpr double kHgiThreshold = 0.655;       ///< s_th on raw L1 scores
-  static constexpr double kSingleModelThreshold = 0.66;  ///< F(d) of geometric / salient
+  /// Thresholds with geometric verification on (the default): the lowest at which the pooled
+  /// precision of the training renders is at least 95% (docs/LOOPS.md, second round).
+  static constexpr double kHgiThreshold = 0.643;        ///< s_th on raw L1 scores
+  static constexpr double kGeometricThreshold = 0.648;  ///< F(d) of the geometric mode
+  static constexpr double kSalientThreshold = 0.637;    ///< F(d) of the salient mode
+  /// The same rule without verification (`--no-verify` users pass these): HGI 0.655, one
+  /// model 0.66 (docs/LOOPS.md, first round).
+  static constexpr double kUnverifiedHgiThreshold = 0.655;
+  static constexpr double kUnverifiedSingleModelThreshold = 0.66;
   /// SuperPoint working width of loop detection when neither --width nor the settings file's
   /// HGI.SuperPoint.width says otherwise (the time/PR trade-off of docs/LOOPS.md).
   static constexpr int kSuperPointWidth = 320;
