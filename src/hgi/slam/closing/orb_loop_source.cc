@@ -1,11 +1,13 @@
 #include "hgi/slam/closing/orb_loop_source.h"
 
 #include <algorithm>
-#include <map>
+#include <set>
+#include <unordered_map>
 #include <unordered_set>
 
 #include "hgi/slam/data/keyframe.h"
 #include "hgi/slam/place/bow_place_recognizer.h"
+#include "hgi/slam/place/covisibility_groups.h"
 
 namespace hgi::slam {
 
@@ -36,41 +38,17 @@ std::vector<LoopCandidate> OrbLoopSource::rawCandidates(
   if (sharing.empty()) return {};
   const auto min_common = static_cast<std::uint32_t>(settings_.min_common_words_ratio *
                                                      static_cast<float>(most_shared));
-  std::map<std::uint64_t, double> score_of;  // keyframes with enough common words
-  for (const auto& s : sharing)
-    if (s.shared_words > min_common) score_of[s.keyframe->id] = s.score;
-
-  struct Group {
-    double accumulated;
-    std::shared_ptr<KeyFrame> best;
-  };
-  std::vector<Group> groups;
-  double best_accumulated = 0;
+  std::unordered_map<std::uint64_t, double> score_of;  // keyframes with enough common words
+  std::vector<std::shared_ptr<KeyFrame>> members;  // and at least the neighbours' score
   for (const auto& s : sharing) {
-    if (s.shared_words <= min_common || s.score < min_score) continue;
-    Group g{s.score, s.keyframe};
-    double best_score = s.score;
-    for (const auto& n : s.keyframe->bestCovisibles(settings_.group_covisibles)) {
-      const auto it = score_of.find(n->id);
-      if (it == score_of.end()) continue;
-      g.accumulated += it->second;
-      if (it->second > best_score) {
-        best_score = it->second;
-        g.best = n;
-      }
-    }
-    best_accumulated = std::max(best_accumulated, g.accumulated);
-    groups.push_back(g);
+    if (s.shared_words <= min_common) continue;
+    score_of[s.keyframe->id] = s.score;
+    if (s.score >= min_score) members.push_back(s.keyframe);
   }
-  std::sort(groups.begin(), groups.end(), [](const Group& a, const Group& b) {
-    return a.accumulated != b.accumulated ? a.accumulated > b.accumulated : a.best->id < b.best->id;
-  });
   std::vector<LoopCandidate> out;
-  std::unordered_set<std::uint64_t> taken;
-  for (const auto& g : groups) {
-    if (g.accumulated <= settings_.min_accumulated_ratio * best_accumulated) break;
-    if (taken.insert(g.best->id).second) out.push_back({g.best, g.accumulated});
-  }
+  for (const auto& g : RankCovisibilityGroups(members, score_of, settings_.group_covisibles,
+                                              settings_.min_accumulated_ratio))
+    out.push_back({g.best, g.accumulated});
   return out;
 }
 

@@ -2,12 +2,12 @@
 
 #include <algorithm>
 #include <climits>
-#include <set>
 #include <unordered_map>
 
 #include "hgi/slam/data/frame.h"
 #include "hgi/slam/data/keyframe.h"
 #include "hgi/slam/match/rotation_histogram.h"
+#include "hgi/slam/place/covisibility_groups.h"
 
 namespace hgi::slam {
 
@@ -111,36 +111,10 @@ std::vector<std::shared_ptr<KeyFrame>> BowPlaceRecognizer::relocalizationCandida
   }
   // Each candidate's score accumulated over its covisible neighbours that are candidates too;
   // the group is represented by its best-scoring member.
-  struct Group {
-    double accumulated;
-    std::shared_ptr<KeyFrame> best;
-  };
-  std::vector<Group> groups;
-  double best_accumulated = 0;
-  for (const auto& kf : kept) {
-    Group g{score_of[kf->id], kf};
-    double best_score = g.accumulated;
-    for (const auto& n : kf->bestCovisibles(settings_.group_covisibles)) {
-      const auto it = score_of.find(n->id);
-      if (it == score_of.end()) continue;
-      g.accumulated += it->second;
-      if (it->second > best_score) {
-        best_score = it->second;
-        g.best = n;
-      }
-    }
-    best_accumulated = std::max(best_accumulated, g.accumulated);
-    groups.push_back(g);
-  }
-  std::sort(groups.begin(), groups.end(), [](const Group& a, const Group& b) {
-    return a.accumulated != b.accumulated ? a.accumulated > b.accumulated : a.best->id < b.best->id;
-  });
   std::vector<std::shared_ptr<KeyFrame>> out;
-  std::set<std::uint64_t> taken;
-  for (const auto& g : groups) {
-    if (g.accumulated <= settings_.min_accumulated_ratio * best_accumulated) break;
-    if (taken.insert(g.best->id).second) out.push_back(g.best);
-  }
+  for (const auto& g : RankCovisibilityGroups(kept, score_of, settings_.group_covisibles,
+                                              settings_.min_accumulated_ratio))
+    out.push_back(g.best);
   return out;
 }
 
