@@ -11,21 +11,11 @@
 #include "hgi/slam/data/map.h"
 #include "hgi/slam/data/map_point.h"
 #include "hgi/slam/optimize/reprojection_cost.h"
+#include "hgi/slam/optimize/stop_flag_callback.h"
 
 namespace hgi::slam {
 
 namespace {
-
-class AbortCallback : public ceres::IterationCallback {
- public:
-  explicit AbortCallback(const std::atomic<bool>* abort) : abort_(abort) {}
-  ceres::CallbackReturnType operator()(const ceres::IterationSummary&) override {
-    return abort_ && abort_->load() ? ceres::SOLVER_ABORT : ceres::SOLVER_CONTINUE;
-  }
-
- private:
-  const std::atomic<bool>* abort_;
-};
 
 struct Observation {
   std::size_t pose, point;
@@ -103,7 +93,7 @@ GlobalBAResult SolveGlobalBA(Map& map, int iterations, const std::atomic<bool>* 
   solver.max_num_iterations = iterations;
   solver.num_threads = settings.threads;
   solver.logging_type = ceres::SILENT;
-  AbortCallback callback(abort);
+  StopFlagCallback callback(abort, ceres::SOLVER_ABORT);
   if (abort) solver.callbacks.push_back(&callback);
   ceres::Solver::Summary summary;
   ceres::Solve(solver, &problem, &summary);

@@ -10,6 +10,7 @@
 #include "hgi/slam/data/map.h"
 #include "hgi/slam/data/map_point.h"
 #include "hgi/slam/optimize/reprojection_cost.h"
+#include "hgi/slam/optimize/stop_flag_callback.h"
 
 namespace hgi::slam {
 
@@ -31,17 +32,6 @@ struct Problem {
   std::vector<std::shared_ptr<MapPoint>> points;
   std::vector<Eigen::Vector3d> positions;
   std::vector<Observation> observations;
-};
-
-class AbortCallback : public ceres::IterationCallback {
- public:
-  explicit AbortCallback(const std::atomic<bool>* abort) : abort_(abort) {}
-  ceres::CallbackReturnType operator()(const ceres::IterationSummary&) override {
-    return abort_ && abort_->load() ? ceres::SOLVER_TERMINATE_SUCCESSFULLY : ceres::SOLVER_CONTINUE;
-  }
-
- private:
-  const std::atomic<bool>* abort_;
 };
 
 // Builds and solves one Ceres problem over the observations flagged active.
@@ -81,7 +71,7 @@ bool Solve(Problem& p, const std::vector<bool>& active, bool robust, int iterati
   solver.num_threads = settings.threads;
   solver.logging_type = ceres::SILENT;
   solver.minimizer_progress_to_stdout = false;
-  AbortCallback callback(abort);
+  StopFlagCallback callback(abort, ceres::SOLVER_TERMINATE_SUCCESSFULLY);
   if (abort) solver.callbacks.push_back(&callback);
   ceres::Solver::Summary summary;
   ceres::Solve(solver, &problem, &summary);
