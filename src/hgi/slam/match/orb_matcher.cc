@@ -105,12 +105,7 @@ int OrbMatcher::searchLastFrame(Frame& current, const Frame& last, float radius)
     histogram.add(b, last.keypoints[i].angle, current.keypoints[b].angle);
     ++matches;
   }
-  if (check_orientation_) {
-    for (std::size_t b : histogram.inconsistentMatches()) {
-      current.map_points[b].reset();
-      --matches;
-    }
-  }
+  if (check_orientation_) matches -= ClearInconsistentMatches(histogram, current.map_points);
   return matches;
 }
 
@@ -152,12 +147,7 @@ int OrbMatcher::searchKeyFrame(Frame& frame, const KeyFrame& keyframe,
     histogram.add(b, keyframe.keypoints[i].angle, frame.keypoints[b].angle);
     ++matches;
   }
-  if (check_orientation_) {
-    for (std::size_t b : histogram.inconsistentMatches()) {
-      frame.map_points[b].reset();
-      --matches;
-    }
-  }
+  if (check_orientation_) matches -= ClearInconsistentMatches(histogram, frame.map_points);
   return matches;
 }
 
@@ -393,12 +383,7 @@ int OrbMatcher::searchByDescriptor(const KeyFrame& keyframe, Frame& frame) const
     histogram.add(b, keyframe.keypoints[i1].angle, frame.keypoints[b].angle);
     ++matches;
   }
-  if (check_orientation_) {
-    for (std::size_t b : histogram.inconsistentMatches()) {
-      frame.map_points[b].reset();
-      --matches;
-    }
-  }
+  if (check_orientation_) matches -= ClearInconsistentMatches(histogram, frame.map_points);
   return matches;
 }
 

@@ -48,4 +48,14 @@ std::vector<std::size_t> RotationHistogram::inconsistentMatches() const {
   return out;
 }
 
+int ClearInconsistentMatches(const RotationHistogram& histogram,
+                             std::vector<std::shared_ptr<MapPoint>>& map_points) {
+  int cleared = 0;
+  for (std::size_t b : histogram.inconsistentMatches()) {
+    map_points[b].reset();
+    ++cleared;
+  }
+  return cleared;
+}
+
 }  // namespace hgi::slam

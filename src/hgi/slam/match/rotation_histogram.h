@@ -4,6 +4,7 @@
 // their histogram are kept (ORB-SLAM's ComputeThreeMaxima).
 
 #include <cstddef>
+#include <memory>
 #include <vector>
 
 namespace hgi::slam {
@@ -23,5 +24,12 @@ class RotationHistogram {
   std::vector<std::vector<std::size_t>> bins_;
   float secondary_peak_ratio_;
 };
+
+class MapPoint;
+
+/// Unmatches the map-point slots (indexed by the ids given to `histogram`) that the histogram
+/// finds inconsistent; returns how many it cleared.
+int ClearInconsistentMatches(const RotationHistogram& histogram,
+                             std::vector<std::shared_ptr<MapPoint>>& map_points);
 
 }  // namespace hgi::slam

@@ -163,12 +163,7 @@ int BowPlaceRecognizer::matchKeyFrame(const KeyFrame& keyframe, Frame& frame, fl
     ++k;
     ++f;
   }
-  if (check_orientation) {
-    for (std::size_t b : histogram.inconsistentMatches()) {
-      frame.map_points[b].reset();
-      --matches;
-    }
-  }
+  if (check_orientation) matches -= ClearInconsistentMatches(histogram, frame.map_points);
   return matches;
 }
 
