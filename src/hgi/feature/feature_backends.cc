@@ -103,6 +103,27 @@ std::optional<ChosenBackend<GeometricExtractor>> TryTorchSuperPoint(
 
 }  // namespace
 
+bool UsesResizedSaliency(const HgiFeatureSettings& settings, const ModelLocation& where) {
+  const OnnxSaliencySettings original;
+  const auto& o = settings.onnx_saliency;
+  return !where.required && settings.resized_saliency.width > 0 &&
+         o.input_width == original.input_width && o.input_height == original.input_height &&
+         o.resize == SaliencyResize::kLetterbox;
+}
+
+std::vector<std::string> ResizedSaliencyDirs(const ModelLocation& where) {
+  std::vector<std::string> dirs;
+  if (const char* env = std::getenv(kTorchModelsEnvironmentVariable); env && *env)
+    dirs.emplace_back(env);
+  // The build's own derived-models folder (build/models beside build/src/hgi_slam and
+  // build/tests), where tools/make_saliency_models.sh writes by default.
+  std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) dirs.push_back((exe.parent_path().parent_path() / "models").string());
+  if (!where.path.empty()) dirs.push_back(std::filesystem::path(where.path).parent_path().string());
+  return dirs;
+}
+
 ChosenBackend<GeometricExtractor> CreateGeometricExtractor(const HgiFeatureSettings& settings,
                                                            const ModelOptions& models) {
   const int max_keypoints = settings.superpoint.postprocess.max_keypoints;
@@ -180,7 +201,13 @@ ChosenBackend<SaliencyModel> CreateSaliencyModel(const HgiFeatureSettings& setti
   try {
     auto model = std::make_unique<OnnxSaliencyModel>(where.path, settings.onnx_saliency);
     const std::string name = model->name();
-    return {std::move(model), Describe(name, where)};
+    if (!UsesResizedSaliency(settings, where)) return {std::move(model), Describe(name, where)};
+    const int width = settings.resized_saliency.width;
+    return {std::make_unique<AspectSaliencyModel>(
+                std::move(model), ResizedSaliencyDirs(where), settings.resized_saliency,
+                settings.onnx_saliency.threads),
+            Describe(name, where) + "; a resized copy at width " + std::to_string(width) +
+                " for the image's aspect when found (HGI.Saliency.width)"};
   } catch (const InputError& e) {
     if (required) throw;
     spdlog::warn("{}; saliency falls back to spectral residual", e.what());

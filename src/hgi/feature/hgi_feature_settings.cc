@@ -97,6 +97,8 @@ HgiFeatureSettings HgiFeatureSettings::FromSettings(const io::Settings& s) {
   o.input_height = s.getInt("HGI.Saliency.inputHeight", o.input_height);
   o.resize = ParseKey(origin, "HGI.Saliency.resize",
                       s.getString("HGI.Saliency.resize", ToString(o.resize)), ParseSaliencyResize);
+  o.threads = s.getInt("HGI.Saliency.threads", o.threads);
+  h.resized_saliency.width = s.getInt("HGI.Saliency.width", h.resized_saliency.width);
   h.spectral_residual.size = s.getInt("HGI.Saliency.spectralSize", h.spectral_residual.size);
 
   auto& k = h.salient_keypoints;
@@ -132,6 +134,10 @@ void HgiFeatureSettings::validate(const std::string& origin) const {
           "HGI.Diversity.sMin must lie in [-1, 1]");
   Require(onnx_saliency.input_width > 0 && onnx_saliency.input_height > 0, origin,
           "HGI.Saliency.inputWidth and inputHeight must be positive");
+  Require(onnx_saliency.threads >= 0, origin,
+          "HGI.Saliency.threads must be >= 0 (0 = OpenCV's default)");
+  Require(resized_saliency.width >= 0 && resized_saliency.width % kSaliencyInputMultiple == 0,
+          origin, "HGI.Saliency.width must be 0 (the original 640x480) or a positive multiple of 32");
   Require(spectral_residual.size > 0, origin, "HGI.Saliency.spectralSize must be positive");
   const auto& k = salient_keypoints;
   Require(k.max_keypoints >= 0, origin, "HGI.Salient.maxKeypoints must be >= 0");

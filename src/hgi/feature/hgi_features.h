@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "hgi/feature/diversity_filter.h"
+#include "hgi/feature/model_discovery.h"
 #include "hgi/feature/saliency_model.h"
 #include "hgi/feature/salient_descriptor.h"
 #include "hgi/feature/salient_keypoints.h"
@@ -43,6 +44,9 @@ struct HgiFeatureSettings {
   SaliencyBackend saliency_backend = SaliencyBackend::kAuto;
   std::string saliency_model;  ///< HGI.Saliency.model: a file, then required
   OnnxSaliencySettings onnx_saliency;
+  /// Used when the model was found by its usual name (not named by --saliency or
+  /// HGI.Saliency.model) and the input settings are the original's (640x480 letterbox).
+  ResizedSaliencySettings resized_saliency;
   SpectralResidualSettings spectral_residual;
   SalientKeypointSettings salient_keypoints;
   SalientDescriptorSettings salient_descriptor;
@@ -71,9 +75,18 @@ struct ChosenBackend {
 /// SuperPoint when asked for or found, else SIFT with a warning (see model_discovery.h).
 ChosenBackend<GeometricExtractor> CreateGeometricExtractor(const HgiFeatureSettings& settings,
                                                            const ModelOptions& models);
-/// The ONNX heatmap model when asked for or found, else spectral residual with a warning.
+/// The ONNX heatmap model when asked for or found, else spectral residual with a warning. A
+/// model found by its usual name runs as an AspectSaliencyModel (a resized copy for the
+/// image's aspect when one is found) when UsesResizedSaliency says so.
 ChosenBackend<SaliencyModel> CreateSaliencyModel(const HgiFeatureSettings& settings,
                                                  const ModelOptions& models);
+/// Whether the saliency model found at `where` runs as resized copies: HGI.Saliency.width > 0,
+/// the model not named directly, and the input settings those of the original (640x480,
+/// letterbox), which the copies are derived from.
+bool UsesResizedSaliency(const HgiFeatureSettings& settings, const ModelLocation& where);
+/// Where resized copies are looked for, in order: $HGI_TORCH_MODELS (the derived models), the
+/// build's models folder (../models from the executable), the folder of the original.
+std::vector<std::string> ResizedSaliencyDirs(const ModelLocation& where);
 
 /// Geometric features of one frame, before and after the diversity filter.
 struct FrameGeometric {

@@ -6,6 +6,7 @@
 
 #include <opencv2/imgproc.hpp>
 #include <opencv2/saliency.hpp>
+#include <spdlog/spdlog.h>
 
 #include "hgi/feature/onnx_model.h"
 #include "hgi/util/error.h"
@@ -67,6 +68,7 @@ cv::Rect LetterboxRect(cv::Size image, cv::Size input) {
 OnnxSaliencyModel::OnnxSaliencyModel(const std::string& model_path,
                                      const OnnxSaliencySettings& settings)
     : path_(model_path), settings_(settings) {
+  if (settings_.threads > 0) cv::setNumThreads(settings_.threads);
   net_ = LoadOnnxModel(path_);
   const cv::Size input(settings_.input_width, settings_.input_height);
   try {
@@ -117,6 +119,75 @@ cv::Mat OnnxSaliencyModel::compute(const cv::Mat& image) {
   cv::Mat full;
   cv::resize(map, full, image.size(), 0, 0, cv::INTER_LINEAR);
   return NormalizeMinMax(full);
+}
+
+cv::Size ResizedSaliencyInput(cv::Size image, int width) {
+  CV_Assert(image.width > 0 && image.height > 0 && width > 0);
+  const double height = double(width) * image.height / image.width;
+  const int multiples = static_cast<int>(std::lround(height / kSaliencyInputMultiple));
+  return {width, std::max(multiples, 1) * kSaliencyInputMultiple};
+}
+
+std::string ResizedSaliencyFileName(cv::Size input) {
+  return std::string(kResizedSaliencyFilePrefix) + std::to_string(input.width) + "x" +
+         std::to_string(input.height) + ".onnx";
+}
+
+std::string FindResizedSaliencyModel(const std::vector<std::string>& dirs, cv::Size input) {
+  const std::string name = ResizedSaliencyFileName(input);
+  for (const std::string& dir : dirs) {
+    if (dir.empty()) continue;
+    const std::filesystem::path candidate = std::filesystem::path(dir) / name;
+    if (std::filesystem::is_regular_file(candidate)) return candidate.string();
+  }
+  return "";
+}
+
+AspectSaliencyModel::AspectSaliencyModel(std::unique_ptr<OnnxSaliencyModel> original,
+                                         std::vector<std::string> dirs,
+                                         const ResizedSaliencySettings& settings, int threads)
+    : original_(std::move(original)), dirs_(std::move(dirs)), settings_(settings),
+      threads_(threads) {
+  CV_Assert(original_);
+}
+
+std::string AspectSaliencyModel::name() const {
+  return resized_ ? resized_->name() : original_->name();
+}
+
+void AspectSaliencyModel::prepare(cv::Size image) {
+  if (image == image_size_) return;
+  image_size_ = image;
+  resized_.reset();
+  resized_path_.clear();
+  if (settings_.width <= 0) return;
+  const cv::Size input = ResizedSaliencyInput(image, settings_.width);
+  std::string dirs_text;
+  for (const auto& d : dirs_) dirs_text += (dirs_text.empty() ? "" : ", ") + d;
+  const std::string path = FindResizedSaliencyModel(dirs_, input);
+  if (path.empty()) {
+    spdlog::info("saliency: no {} for {}x{} images in [{}]; using the original 640x480 "
+                 "letterbox (tools/make_saliency_models.sh makes it)",
+                 ResizedSaliencyFileName(input), image.width, image.height, dirs_text);
+    return;
+  }
+  try {
+    OnnxSaliencySettings s;
+    s.input_width = input.width;
+    s.input_height = input.height;
+    s.threads = threads_;
+    resized_ = std::make_unique<OnnxSaliencyModel>(path, s);
+    resized_path_ = path;
+    spdlog::info("saliency: {}x{} images use {} (input {}x{})", image.width, image.height, path,
+                 input.width, input.height);
+  } catch (const InputError& e) {
+    spdlog::warn("saliency: {}; using the original 640x480 letterbox", e.what());
+  }
+}
+
+cv::Mat AspectSaliencyModel::compute(const cv::Mat& image) {
+  prepare(image.size());
+  return resized_ ? resized_->compute(image) : original_->compute(image);
 }
 
 SpectralResidualSaliency::SpectralResidualSaliency(const SpectralResidualSettings& settings)

@@ -11,6 +11,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <opencv2/core.hpp>
 #include <opencv2/dnn.hpp>
@@ -29,7 +30,32 @@ struct OnnxSaliencySettings {
   int input_width = 640;   ///< HGI.Saliency.inputWidth (attention-centre model: 640)
   int input_height = 480;  ///< HGI.Saliency.inputHeight (attention-centre model: 480)
   SaliencyResize resize = SaliencyResize::kLetterbox;  ///< HGI.Saliency.resize (model README)
+  /// HGI.Saliency.threads: OpenCV's thread count (cv::setNumThreads, process-wide: OpenCV has
+  /// no per-network count) set when the model loads; 0 leaves OpenCV's default (all cores).
+  int threads = 0;
 };
+
+/// Resized copies of the attention-centre model (tools/resize_saliency_onnx.py): the same
+/// network on a canvas fitted to the image's aspect ratio, so that less of its compute runs on
+/// letterbox padding. Input sides are multiples of the backbone's stride, 32.
+inline constexpr int kSaliencyInputMultiple = 32;
+inline constexpr const char* kResizedSaliencyFilePrefix = "attention_center_saliency_";
+
+struct ResizedSaliencySettings {
+  /// HGI.Saliency.width, px: input width of the resized model for the image's aspect ratio (a
+  /// multiple of 32); 0 = always the original 640x480 letterbox. Default from the measured
+  /// curve of docs/BENCHMARKS.md (issue 10).
+  int width = 0;
+};
+
+/// Input size of the resized model for images of `image` size at input width `width`: the
+/// letterboxed image height rounded to the nearest multiple of 32, at least 32 (the letterbox
+/// then shrinks the image by at most 16 px of height to fit, or pads it by at most 16).
+cv::Size ResizedSaliencyInput(cv::Size image, int width);
+/// File name of the resized model: attention_center_saliency_<W>x<H>.onnx.
+std::string ResizedSaliencyFileName(cv::Size input);
+/// The first folder of `dirs` that holds the resized model for `input`; "" when none does.
+std::string FindResizedSaliencyModel(const std::vector<std::string>& dirs, cv::Size input);
 
 struct SpectralResidualSettings {
   /// HGI.Saliency.spectralSize, px: side of the square image the spectrum is computed on
@@ -46,6 +72,9 @@ class SaliencyModel {
   /// Heatmap of an 8-bit gray or BGR image: CV_32F at the image's size, min 0 and max 1
   /// (all 0 for a map without contrast).
   virtual cv::Mat compute(const cv::Mat& image) = 0;
+  /// Makes the choices that depend on the image size for images of `image` size now rather
+  /// than at the first compute(), so that name() says what will run. Default: nothing.
+  virtual void prepare(cv::Size /*image*/) {}
 };
 
 class OnnxSaliencyModel final : public SaliencyModel {
@@ -61,6 +90,31 @@ class OnnxSaliencyModel final : public SaliencyModel {
   std::string path_;
   OnnxSaliencySettings settings_;
   cv::dnn::Net net_;
+};
+
+/// The attention-centre model at the input size that fits the image: for each new image size
+/// it looks for the resized copy (ResizedSaliencyFileName) in `dirs` and runs it, or runs the
+/// original 640x480 letterbox model, with one log line, when no copy is there or it does not
+/// load.
+class AspectSaliencyModel final : public SaliencyModel {
+ public:
+  AspectSaliencyModel(std::unique_ptr<OnnxSaliencyModel> original, std::vector<std::string> dirs,
+                      const ResizedSaliencySettings& settings, int threads);
+  /// The model running for the last image size ("onnx:<file>"; the original's before any).
+  std::string name() const override;
+  cv::Mat compute(const cv::Mat& image) override;
+  void prepare(cv::Size image) override;
+  /// The resized model's file for the last image size; "" when the original runs.
+  const std::string& resizedPath() const { return resized_path_; }
+
+ private:
+  std::unique_ptr<OnnxSaliencyModel> original_;
+  std::vector<std::string> dirs_;
+  ResizedSaliencySettings settings_;
+  int threads_ = 0;
+  cv::Size image_size_;
+  std::unique_ptr<OnnxSaliencyModel> resized_;
+  std::string resized_path_;
 };
 
 class SpectralResidualSaliency final : public SaliencyModel {
