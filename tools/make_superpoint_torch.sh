@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Writes the float and int8 SuperPoint TorchScript files used by the libtorch engines, with the
+# Writes the float and int8 SuperPoint TorchScript files used by the libtorch engines (and the
+# resized saliency models, tools/make_saliency_models.sh), with the
 # calibration set of docs/BENCHMARKS.md: training renders (seeds 1001 and 1002, never the seed-1
 # evaluation renders) and real EuRoC / churchill frames that no accuracy figure uses.
 #   bash tools/make_superpoint_torch.sh [OUT_DIR]      (default build/models)
@@ -21,4 +22,6 @@ k=$data/kitti
     --calibration "$scratch"/eight/sequences/00/image_0/*.png "$scratch"/k03/sequences/03/image_0/*.png \
     $(ls "$data"/euroc_v101_micro/mav0/cam0/data/*.png | awk 'NR%5==1') \
     "$data"/homography/churchill/*.ppm
+# The resized saliency models are derived models too (no torch needed for them).
+bash tools/make_saliency_models.sh "$out"
 echo "use them with: export HGI_TORCH_MODELS=$out"

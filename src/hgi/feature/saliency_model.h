@@ -43,9 +43,10 @@ inline constexpr const char* kResizedSaliencyFilePrefix = "attention_center_sali
 
 struct ResizedSaliencySettings {
   /// HGI.Saliency.width, px: input width of the resized model for the image's aspect ratio (a
-  /// multiple of 32); 0 = always the original 640x480 letterbox. Default from the measured
-  /// curve of docs/BENCHMARKS.md (issue 10).
-  int width = 0;
+  /// multiple of 32); 0 = always the original 640x480 letterbox. 320 (ours): the cheapest size
+  /// measured, with the same loop P/R as 640x480 on the training renders (docs/BENCHMARKS.md,
+  /// issue 10).
+  int width = 320;
 };
 
 /// Input size of the resized model for images of `image` size at input width `width`: the
