@@ -161,6 +161,8 @@ std::vector<loop::LoopWordsRecord> ComputeWords(const LoopsOptions& o, io::Frame
   auto saliency = feature::CreateSaliencyModel(hs, o.models);
   // The saliency model for this image size now, so that the cache key names what runs.
   if (source.size() > 0) saliency.backend->prepare(source.read(0).image.size());
+  if (saliency.description.rfind(saliency.backend->name(), 0) != 0)
+    saliency.description += "; running " + saliency.backend->name();
   const std::string geometric_name = geometric.backend->name();
   loop::LoopVocabularies vocabularies = loop::LoadLoopVocabularies(
       o.vocab_dir, geometric_name, o.orb_vocab, o.geometric_vocab, o.salient_vocab);
