@@ -137,7 +137,8 @@ std::optional<std::string> ResizedCopy(cv::Size input) {
 
 // Median Pearson r of the copy's map against the original's over the real KITTI frames, from
 // tools/saliency_size_similarity.py (docs/BENCHMARKS.md, issue 10); the threshold is below the
-// measured value with a margin (640x192: median 0.41 over these six frames, 0.06 to 0.64).
+// measured value with a margin (over these six frames, 640x192: median 0.41, 0.06 to 0.64;
+// 320x96, the default: median 0.33, -0.01 to 0.62).
 // The map is not the original's: the normalisation statistics
 // now leave out most of the padding, and the model is sensitive to placement (the original
 // with the image moved down 1 px in its own canvas gives a median r of 0.70).
@@ -157,7 +158,7 @@ TEST(ResizedSaliency, CopyRunsAtItsSizeAndFollowsTheOriginal) {
   std::vector<cv::Mat> references;
   for (const cv::Mat& f : frames) references.push_back(original.compute(f));
   int tested = 0;
-  for (const CopyExpectation& e : {CopyExpectation{{640, 192}, 0.3}}) {
+  for (const CopyExpectation& e : {CopyExpectation{{640, 192}, 0.3}, CopyExpectation{{320, 96}, 0.2}}) {
     const auto copy = ResizedCopy(e.input);
     if (!copy) continue;
     ++tested;
