@@ -17,6 +17,7 @@
 #include "hgi/feature/hgi_features.h"
 #include "hgi/feature/model_discovery.h"
 #include "hgi/feature/saliency_model.h"
+#include "hgi/feature/salient_keypoints.h"
 #include "hgi/feature/superpoint_torch.h"
 #include "hgi/util/error.h"
 #include "test_data.h"
@@ -25,6 +26,19 @@ namespace hgi::feature {
 namespace {
 
 namespace fs = std::filesystem;
+
+// Share of the keypoints of `a` with a keypoint of `b` within 1 px.
+double KeypointOverlap(const std::vector<cv::KeyPoint>& a, const std::vector<cv::KeyPoint>& b) {
+  if (a.empty()) return 0;
+  std::size_t hits = 0;
+  for (const auto& p : a)
+    for (const auto& q : b)
+      if (cv::norm(p.pt - q.pt) <= 1.0) {
+        ++hits;
+        break;
+      }
+  return double(hits) / a.size();
+}
 
 double Pearson(const cv::Mat& a, const cv::Mat& b) {
   cv::Mat ca, cb;
@@ -157,6 +171,14 @@ TEST(ResizedSaliency, CopyRunsAtItsSizeAndFollowsTheOriginal) {
   OnnxSaliencyModel original(model_path, {});
   std::vector<cv::Mat> references;
   for (const cv::Mat& f : frames) references.push_back(original.compute(f));
+  // For scale: the salient keypoints of the model-free fallback's map against the original's.
+  SpectralResidualSaliency spectral;
+  for (std::size_t i = 0; i < frames.size(); ++i)
+    std::cout << "[saliency] spectral residual frame " << i << ": salient keypoints within 1 px "
+              << "of the original's: "
+              << KeypointOverlap(DetectSalientKeypoints(frames[i], spectral.compute(frames[i]), {}).keypoints,
+                                 DetectSalientKeypoints(frames[i], references[i], {}).keypoints)
+              << "\n";
   int tested = 0;
   for (const CopyExpectation& e : {CopyExpectation{{640, 192}, 0.3}, CopyExpectation{{320, 96}, 0.2}}) {
     const auto copy = ResizedCopy(e.input);
@@ -172,8 +194,12 @@ TEST(ResizedSaliency, CopyRunsAtItsSizeAndFollowsTheOriginal) {
       const cv::Mat map = model.compute(frames[i]);
       ASSERT_EQ(map.size(), frames[i].size());
       r.push_back(Pearson(map, references[i]));
+      const double overlap =
+          KeypointOverlap(DetectSalientKeypoints(frames[i], map, {}).keypoints,
+                          DetectSalientKeypoints(frames[i], references[i], {}).keypoints);
       std::cout << "[saliency] " << ResizedSaliencyFileName(e.input) << " frame " << i
-                << ": Pearson r " << r.back() << " against the 640x480 letterbox\n";
+                << ": Pearson r " << r.back() << " against the 640x480 letterbox; salient "
+                << "keypoints within 1 px of the original's: " << overlap << "\n";
     }
     std::nth_element(r.begin(), r.begin() + r.size() / 2, r.end());
     EXPECT_GT(r[r.size() / 2], e.min_median_pearson);
