@@ -152,6 +152,10 @@ void Run(const RunOptions& o) {
   spdlog::info("{}: {} frames, {} ({}), place recognition: {}, {}", o.path, source->size(),
                camera->camera.describe(), camera->origin, system.place().name(),
                o.sequential ? "sequential" : "local mapping in its own thread");
+  if (system.upsample() > 1)
+    spdlog::info("frames enlarged {:.2f}x before extraction (System.imageUpsample {}, "
+                 "System.minFocalLength {} px)",
+                 system.upsample(), settings.image_upsample, settings.min_focal_length);
 
   const std::size_t n =
       o.max_frames >= 0

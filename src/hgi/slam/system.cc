@@ -20,7 +20,9 @@ System::System(const geometry::PinholeCamera& camera, const SlamSettings& slam_s
                std::unique_ptr<LoopCandidateSource> loop_source,
                std::unique_ptr<HgiLoopThread> hgi)
     : options_(options), place_(std::move(place)), map_(std::make_unique<Map>()), hgi_(std::move(hgi)) {
-  SlamSettings settings = slam_settings;
+  upsample_ = slam_settings.upsampleFor(camera);
+  SlamSettings settings =
+      upsample_ > 1 ? slam_settings.withSearchRadiiScaled(upsample_) : slam_settings;
   settings.tracking.live = settings.mapping.live = options.live && !options.sequential;
   if (!place_)
     place_ = std::make_unique<DescriptorPlaceRecognizer>(settings.place, settings.matcher);
@@ -29,9 +31,8 @@ System::System(const geometry::PinholeCamera& camera, const SlamSettings& slam_s
       [database](const std::shared_ptr<KeyFrame>& kf) { database->erase(kf); });
   mapping_ = std::make_unique<LocalMapping>(settings.mapping, settings.matcher,
                                             settings.bundle_adjustment, *map_, *place_);
-  upsample_ = settings.image_upsample;
   tracking_ = std::make_unique<Tracking>(
-      upsample_ > 1 ? camera.scaled(static_cast<double>(upsample_)) : camera, settings, *map_,
+      upsample_ > 1 ? camera.scaled(upsample_) : camera, settings, *map_,
       *place_, *mapping_);
   if (hgi_) {
     if (!loop_source)
@@ -68,8 +69,8 @@ FrameRecord System::track(const cv::Mat& gray, double timestamp) {
   if (upsample_ > 1) {
     // A new buffer per frame: tracking may keep a (shallow) reference to the image.
     cv::Mat upsampled;
-    cv::resize(gray, upsampled, cv::Size(gray.cols * upsample_, gray.rows * upsample_), 0, 0,
-               cv::INTER_LINEAR);
+    // The factor itself (not the rounded size ratio) maps pixel centres, as camera.scaled() does.
+    cv::resize(gray, upsampled, cv::Size(), upsample_, upsample_, cv::INTER_LINEAR);
     record = tracking_->track(upsampled, timestamp);
   } else {
     record = tracking_->track(gray, timestamp);

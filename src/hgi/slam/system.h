@@ -75,10 +75,12 @@ class System {
   const HgiLoopThread* hgiThread() const { return hgi_.get(); }
   const HgiLoopSource* hgiSource() const { return hgi_source_; }
   bool sequential() const { return options_.sequential; }
+  /// The enlargement applied to every frame before tracking (SlamSettings::upsampleFor()).
+  double upsample() const { return upsample_; }
 
  private:
   SystemOptions options_;
-  int upsample_ = 1;  ///< SlamSettings::image_upsample
+  double upsample_ = 1;  ///< SlamSettings::upsampleFor(camera)
   std::size_t frames_ = 0;  ///< frames given to track(): the input index the HGI triples use
   std::unique_ptr<PlaceRecognizer> place_;
   std::unique_ptr<Map> map_;

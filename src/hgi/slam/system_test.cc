@@ -105,16 +105,20 @@ TEST(System, RelocalisesAfterADroppedStretchOfFrames) {
   EXPECT_LT(r.ate, 0.01 * r.length);
 }
 
-TEST(System, UpsampledFramesAreTrackedInTheInputCamera) {
-  // Small frames enlarged twice before extraction: the camera is scaled with them inside, and
-  // the poses come out in the input camera's world unchanged.
+class UpsampledSystem : public ::testing::TestWithParam<double> {};
+
+TEST_P(UpsampledSystem, FramesAreTrackedInTheInputCamera) {
+  // Small frames enlarged before extraction (a whole and a fractional factor): the camera is
+  // scaled with them inside, and the poses come out in the input camera's world unchanged.
   SlamSettings settings;
-  settings.image_upsample = 2;
+  settings.image_upsample = GetParam();
   const RunResult r = RunSystem(Forward(60), true, testing::TestCamera(320, 240), settings);
   EXPECT_GT(r.tracked, 45);
   EXPECT_EQ(r.lost, 0);
   EXPECT_LT(r.ate, 0.01 * r.length);
 }
+
+INSTANTIATE_TEST_SUITE_P(Factors, UpsampledSystem, ::testing::Values(2.0, 1.5));
 
 TEST(System, ThreadedPipelineTracksTheSequence) {
   // Local mapping in its own thread (run under ThreadSanitizer in CI, see docs/SLAM.md).

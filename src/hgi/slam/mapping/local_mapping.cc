@@ -290,7 +290,7 @@ void LocalMapping::searchInNeighbors(const std::shared_ptr<KeyFrame>& keyframe) 
   const OrbMatcher matcher(0.6f, true, matcher_);
   // This keyframe's points into the neighbours, then the neighbours' points into it.
   const auto points = keyframe->mapPoints();
-  for (const auto& kf : targets) matcher.fuse(kf, points, map_);
+  for (const auto& kf : targets) matcher.fuse(kf, points, map_, settings_.fusion_radius);
   std::vector<std::shared_ptr<MapPoint>> candidates;
   for (const auto& kf : targets) {
     for (const auto& point : kf->mapPoints()) {
@@ -299,7 +299,7 @@ void LocalMapping::searchInNeighbors(const std::shared_ptr<KeyFrame>& keyframe) 
       candidates.push_back(point);
     }
   }
-  matcher.fuse(keyframe, candidates, map_);
+  matcher.fuse(keyframe, candidates, map_, settings_.fusion_radius);
   for (const auto& point : keyframe->mapPoints()) {
     if (!point || point->isBad()) continue;
     point->computeDistinctiveDescriptor();

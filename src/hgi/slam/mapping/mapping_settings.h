@@ -28,6 +28,7 @@ struct MappingSettings {
   // Duplicate fusion (SearchInNeighbors).
   std::size_t fusion_neighbours = 20;        ///< nn = 20
   std::size_t fusion_second_neighbours = 5;  ///< GetBestCovisibilityKeyFrames(5)
+  float fusion_radius = 3.0f;                ///< matcher.Fuse(pKFi, vpMapPointMatches): th = 3
   bool fuse_duplicates = true;               ///< off only for experiments
   // Keyframe culling (KeyFrameCulling).
   bool cull_keyframes = true;     ///< off only for experiments

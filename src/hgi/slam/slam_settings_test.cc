@@ -1,0 +1,62 @@
+#include "hgi/slam/slam_settings.h"
+
+#include <gtest/gtest.h>
+
+#include "hgi/util/error.h"
+
+namespace hgi::slam {
+namespace {
+
+geometry::PinholeCamera CameraWithFocalLength(double f) {
+  geometry::PinholeCamera c;
+  c.width = 640;
+  c.height = 480;
+  c.fx = c.fy = f;
+  c.cx = 319.5;
+  c.cy = 239.5;
+  return c;
+}
+
+TEST(SlamSettings, AutomaticUpsampleBringsShortFocalLengthsToTheMinimum) {
+  SlamSettings s;
+  s.image_upsample = 0;  // automatic: minFocalLength 530 px, at most 2x
+  EXPECT_NEAR(s.upsampleFor(CameraWithFocalLength(353.5)), 1.499, 1e-3);  // half-res KITTI
+  EXPECT_NEAR(s.upsampleFor(CameraWithFocalLength(458.7)), 1.155, 1e-3);  // EuRoC
+  EXPECT_EQ(s.upsampleFor(CameraWithFocalLength(707.1)), 1.0);            // full-res KITTI
+  EXPECT_EQ(s.upsampleFor(CameraWithFocalLength(160.0)), 2.0);            // capped
+}
+
+TEST(SlamSettings, ExplicitUpsampleWinsOverTheAutomaticOne) {
+  const auto s = SlamSettings::FromSettings(
+      io::Settings::FromString("%YAML:1.0\nSystem.imageUpsample: 1\n"));
+  EXPECT_EQ(s.upsampleFor(CameraWithFocalLength(353.5)), 1.0);  // ORB-SLAM2's behaviour
+  EXPECT_EQ(SlamSettings{}.upsampleFor(CameraWithFocalLength(353.5)), 1.0);  // the default
+  const auto t = SlamSettings::FromSettings(io::Settings::FromString(
+      "%YAML:1.0\nSystem.imageUpsample: 0\nSystem.minFocalLength: 707.0\n"
+      "System.maxImageUpsample: 3.0\n"));
+  EXPECT_NEAR(t.upsampleFor(CameraWithFocalLength(235.7)), 3.0, 1e-3);
+}
+
+TEST(SlamSettings, InvalidUpsampleSettingsAreInputErrors) {
+  for (const char* yaml : {"%YAML:1.0\nSystem.imageUpsample: 0.5\n",
+                           "%YAML:1.0\nSystem.minFocalLength: 0\n",
+                           "%YAML:1.0\nSystem.maxImageUpsample: 0.9\n"})
+    EXPECT_THROW(SlamSettings::FromSettings(io::Settings::FromString(yaml)), InputError) << yaml;
+}
+
+TEST(SlamSettings, SearchWindowsGrowWithTheEnlargement) {
+  const SlamSettings s;
+  const SlamSettings t = s.withSearchRadiiScaled(1.5);
+  EXPECT_FLOAT_EQ(t.tracking.motion_model_radius, 1.5f * s.tracking.motion_model_radius);
+  EXPECT_FLOAT_EQ(t.tracking.local_radius, 1.5f * s.tracking.local_radius);
+  EXPECT_FLOAT_EQ(t.relocalization.wide_radius, 1.5f * s.relocalization.wide_radius);
+  EXPECT_FLOAT_EQ(t.mapping.fusion_radius, 1.5f * s.mapping.fusion_radius);
+  EXPECT_FLOAT_EQ(t.loop_closing.projection_radius, 1.5f * s.loop_closing.projection_radius);
+  EXPECT_FLOAT_EQ(t.loop_closing.fuse_radius, 1.5f * s.loop_closing.fuse_radius);
+  // Thresholds that are not windows stay.
+  EXPECT_EQ(t.loop_closing.min_projected_matches, s.loop_closing.min_projected_matches);
+  EXPECT_FLOAT_EQ(t.mapping.triangulation_chi2, s.mapping.triangulation_chi2);
+}
+
+}  // namespace
+}  // namespace hgi::slam
