@@ -1,7 +1,9 @@
 // Essential-graph optimisation time (OptimizePoseGraph) on a synthetic drifting loop the size
 // of the KITTI 00 render's largest correction: about 2200 keyframes, a spanning edge and seven
 // covisibility edges per keyframe (about 17k edges, as the run logged), a few loop edges.
-// Arguments: keyframes, sparse library (0 SuiteSparse, 1 Eigen). Counters: Ceres' split of the
+// Arguments: keyframes, sparse library (0 SuiteSparse, 1 Eigen), edge Jacobians (0 analytic,
+// 1 autodiff, the earlier implementation), log10 of the first trust-region radius (4: Ceres'
+// default, PoseGraphSettings). Counters: Ceres' split of the
 // time (linear solver, Jacobians, residuals) in seconds.
 #include <benchmark/benchmark.h>
 
@@ -53,6 +55,8 @@ void BM_EssentialGraph(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   hgi::slam::PoseGraphSettings settings;
   settings.library = state.range(1) == 0 ? hgi::slam::SparseLibrary::kSuiteSparse : hgi::slam::SparseLibrary::kEigen;
+  settings.jacobians = state.range(2) == 0 ? hgi::slam::EdgeJacobians::kAnalytic : hgi::slam::EdgeJacobians::kAutoDiff;
+  settings.initial_trust_region_radius = std::pow(10.0, static_cast<double>(state.range(3)));
   const PoseGraph start = DriftingLoop(n);
   hgi::slam::PoseGraphReport report;
   for (auto _ : state) {
@@ -64,10 +68,14 @@ void BM_EssentialGraph(benchmark::State& state) {
   state.counters["jacobian_s"] = report.jacobian_s;
   state.counters["residual_s"] = report.residual_s;
   state.counters["iterations"] = report.iterations;
-  state.SetLabel(report.library);
+  state.counters["build_cpu_ms"] = report.build_cpu_ms;  // adding the residual blocks
+  state.counters["solve_cpu_ms"] = report.solve_cpu_ms;
+  state.counters["final_cost"] = report.final_cost;
+  state.SetLabel(report.library + (state.range(2) == 0 ? " analytic" : " autodiff"));
 }
 BENCHMARK(BM_EssentialGraph)
-    ->ArgsProduct({{1000, 2200}, {0, 1}})
+    ->ArgsProduct({{1000, 2200}, {0, 1}, {0, 1}, {4}})
+    ->Args({2200, 1, 0, 8})
     ->Unit(benchmark::kMillisecond)
     ->MeasureProcessCPUTime()
     ->UseRealTime()

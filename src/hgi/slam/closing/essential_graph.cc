@@ -8,6 +8,7 @@
 #include "hgi/slam/data/keyframe.h"
 #include "hgi/slam/data/map.h"
 #include "hgi/slam/data/map_point.h"
+#include "hgi/util/thread_cpu_timer.h"
 
 namespace hgi::slam {
 
@@ -18,6 +19,7 @@ geometry::SE3 ToSE3(const geometry::Sim3& S_cw) {
 EssentialGraphStats OptimizeEssentialGraph(Map& map, const EssentialGraphInput& input,
                                            const EssentialGraphSettings& settings) {
   EssentialGraphStats stats;
+  ThreadCpuTimer timer;
   std::vector<std::shared_ptr<KeyFrame>> keyframes;
   for (const auto& kf : map.keyFrames())
     if (!kf->isBad()) keyframes.push_back(kf);
@@ -88,10 +90,16 @@ EssentialGraphStats OptimizeEssentialGraph(Map& map, const EssentialGraphInput& 
   stats.nodes = graph.nodes.size();
   stats.edges = graph.edges.size();
   stats.initial_cost = PoseGraphCost(graph);
+  stats.graph_ms = timer.elapsedMs();
   PoseGraphSettings pg;
   pg.iterations = settings.iterations;
   pg.library = settings.library;
-  stats.final_cost = OptimizePoseGraph(graph, pg);
+  PoseGraphReport report;
+  stats.final_cost = OptimizePoseGraph(graph, pg, &report);
+  stats.iterations = report.iterations;
+  stats.problem_ms = report.build_cpu_ms;
+  stats.solve_ms = report.solve_cpu_ms;
+  timer.restart();
 
   for (std::size_t k = 0; k < keyframes.size(); ++k) keyframes[k]->setPose(ToSE3(graph.nodes[k]));
   // Points follow the keyframe they were corrected with, or their reference keyframe.
@@ -124,6 +132,7 @@ EssentialGraphStats OptimizeEssentialGraph(Map& map, const EssentialGraphInput& 
     point->setPosition(graph.nodes[n->second].inverse() * (initial[n->second] * point->position()));
     point->updateNormalAndDepth();
   }
+  stats.update_ms = timer.elapsedMs();
   return stats;
 }
 

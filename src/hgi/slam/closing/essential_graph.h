@@ -39,6 +39,10 @@ struct EssentialGraphSettings {
 struct EssentialGraphStats {
   std::size_t nodes = 0, edges = 0;
   double initial_cost = 0, final_cost = 0;
+  int iterations = 0;
+  /// CPU ms of this thread: collecting the graph from the map, adding the residual blocks,
+  /// Ceres' solve, moving keyframes and points.
+  double graph_ms = 0, problem_ms = 0, solve_ms = 0, update_ms = 0;
 };
 
 /// Optimises and writes the result into the map; the caller holds map.update_mutex.

@@ -35,15 +35,28 @@ struct PoseGraph {
 /// CHOLMOD may pay off on larger or denser graphs.
 enum class SparseLibrary { kSuiteSparse, kEigen };
 
+/// The edges' Jacobians: closed form (sim3_edge_cost.h) or Ceres' autodiff of the same
+/// residual (the reference the analytic ones are tested against, and the benchmark's baseline).
+enum class EdgeJacobians { kAnalytic, kAutoDiff };
+
 struct PoseGraphSettings {
   int iterations = 20;  ///< ORB-SLAM2's optimizer.optimize(20)
   int threads = 1;
   SparseLibrary library = SparseLibrary::kEigen;
+  EdgeJacobians jacobians = EdgeJacobians::kAnalytic;
+  /// Levenberg-Marquardt's first trust region (damping 1 / radius on the scaled diagonal);
+  /// Ceres' default. On the synthetic 2200-keyframe loop a near Gauss-Newton start (1e8) ends
+  /// 20 iterations far lower (bench/pose_graph_bench, docs/BENCHMARKS.md); real corrections
+  /// start close to their optimum, so the default stays until the SLAM runs are compared.
+  double initial_trust_region_radius = 1e4;
 };
 
-/// Where the time of one optimisation went (Ceres' summary), for benchmarks and logs.
+/// Where the time of one optimisation went (Ceres' summary: wall seconds), for benchmarks and
+/// logs; building the problem and solving it in this thread's CPU ms.
 struct PoseGraphReport {
+  double build_cpu_ms = 0, solve_cpu_ms = 0;
   double total_s = 0, linear_solver_s = 0, jacobian_s = 0, residual_s = 0;
+  double initial_cost = 0, final_cost = 0;
   int iterations = 0;
   std::string library;  ///< the sparse library used
 };

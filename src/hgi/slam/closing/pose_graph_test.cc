@@ -78,6 +78,21 @@ TEST(PoseGraph, SparseLibrariesAgree) {
   EXPECT_LT(PositionRmse(cholmod, truth) - PositionRmse(eigen, truth), 1e-6);
 }
 
+TEST(PoseGraph, AnalyticAndAutoDiffJacobiansReachTheSameOptimum) {
+  // Same residual, Jacobians equal to rounding (sim3_edge_cost_test): the same LM steps.
+  std::vector<geometry::Sim3> truth;
+  PoseGraph analytic = DriftingCircle(&truth);
+  PoseGraph autodiff = analytic;
+  PoseGraphSettings settings;
+  settings.jacobians = EdgeJacobians::kAnalytic;
+  const double analytic_cost = OptimizePoseGraph(analytic, settings);
+  settings.jacobians = EdgeJacobians::kAutoDiff;
+  const double autodiff_cost = OptimizePoseGraph(autodiff, settings);
+  EXPECT_NEAR(analytic_cost, autodiff_cost, 1e-9 * (1 + autodiff_cost));
+  for (std::size_t k = 0; k < truth.size(); ++k)
+    EXPECT_LT((analytic.nodes[k].inverse().translation() - autodiff.nodes[k].inverse().translation()).norm(), 1e-6);
+}
+
 TEST(PoseGraph, ClosesASyntheticDriftingLoop) {
   // 80 cameras around a 50 m circle. Odometry shrinks its scale by 1% a step and turns 0.1
   // degree too far (monocular scale drift); the loop edge from the last camera to the first
