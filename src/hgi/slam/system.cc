@@ -49,6 +49,7 @@ System::System(const geometry::PinholeCamera& camera, const SlamSettings& slam_s
     LoopClosing* closing = loop_closing_.get();
     mapping_->setKeyFrameListener(
         [closing](const std::shared_ptr<KeyFrame>& kf) { closing->insertKeyFrame(kf); });
+    tracking_->setMapResetListener([closing] { closing->reset(); });
     if (!options_.sequential) loop_closing_->startThread();
   }
   if (!options_.sequential) mapping_->startThread();

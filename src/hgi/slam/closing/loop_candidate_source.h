@@ -28,6 +28,8 @@ class LoopCandidateSource {
   /// A keyframe skipped by loop closing (too soon after the last loop): no query, but a source
   /// with temporal state may want to know.
   virtual void skipped(const std::shared_ptr<KeyFrame>& keyframe) { (void)keyframe; }
+  /// The map was reset: forget every keyframe seen so far (ids start again at 0).
+  virtual void reset() {}
 };
 
 }  // namespace hgi::slam

@@ -94,20 +94,43 @@ void LoopClosing::stopThread() {
 }
 
 void LoopClosing::insertKeyFrame(const std::shared_ptr<KeyFrame>& keyframe) {
-  if (!queue_.tryPush(keyframe)) spdlog::warn("loop closing queue full: keyframe {} skipped", keyframe->id);
+  if (!queue_.tryPush({keyframe, generation_.load()})) spdlog::warn("loop closing queue full: keyframe {} skipped", keyframe->id);
 }
 
 void LoopClosing::run() {
-  while (auto keyframe = queue_.pop()) process(*keyframe);
+  while (auto item = queue_.pop()) take(*item);
 }
 
 void LoopClosing::processQueued() {
-  while (auto keyframe = queue_.tryPop()) process(*keyframe);
+  while (auto item = queue_.tryPop()) take(*item);
 }
 
-void LoopClosing::clearQueue() {
+void LoopClosing::take(const Queued& item) {
+  std::lock_guard work(work_mutex_);
+  // Taken from the queue just before a reset dropped the rest: from the old map.
+  if (item.generation != generation_.load()) return;
+  process(item.keyframe);
+}
+
+void LoopClosing::reset() {
+  requestReset();
+  finishReset();
+}
+
+void LoopClosing::requestReset() {
+  ++generation_;
   while (queue_.tryPop()) {
   }
+}
+
+void LoopClosing::finishReset() {
+  std::lock_guard work(work_mutex_);
+  // The global BA works on the map that is about to be cleared.
+  stopGlobalBA();
+  gba_abort_ = false;
+  source_->reset();
+  any_loop_ = false;
+  last_loop_keyframe_ = 0;
 }
 
 std::vector<LoopRecord> LoopClosing::loops() const {
@@ -409,11 +432,13 @@ void LoopClosing::correct(const std::shared_ptr<KeyFrame>& keyframe, LoopVerific
   spdlog::info(
       "loop: keyframe {} (frame {}) with keyframe {} (frame {}): {} BoW matches, {} Sim(3) "
       "inliers, {} projected matches, scale {:.3f}, moved {:.2f} over a path of {:.1f}, {} fused; "
-      "correction {:.0f} ms, essential graph {:.0f} ms ({} nodes, {} edges, cost {:.3g} -> {:.3g})",
+      "correction {:.0f} ms, essential graph {:.0f} ms ({} nodes, {} edges, cost {:.3g} -> {:.3g} in {} "
+      "iterations; graph {:.0f}, problem {:.0f}, solve {:.0f}, update {:.0f} ms)",
       r.query_keyframe, r.query_frame, r.matched_keyframe, r.matched_frame, r.bow_matches,
       r.sim3_inliers, r.projected_matches, r.scale, r.correction_m, r.travel, fused,
       correction_ms, graph_ms, stats.nodes,
-      stats.edges, stats.initial_cost, stats.final_cost);
+      stats.edges, stats.initial_cost, stats.final_cost, stats.iterations, stats.graph_ms,
+      stats.problem_ms, stats.solve_ms, stats.update_ms);
   {
     std::lock_guard lock(records_mutex_);
     loops_.push_back(r);

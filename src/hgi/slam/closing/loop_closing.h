@@ -84,8 +84,17 @@ class LoopClosing {
   void insertKeyFrame(const std::shared_ptr<KeyFrame>& keyframe);
   /// Sequential mode: detection, correction and global BA for every queued keyframe here.
   void processQueued();
-  /// Forgets queued keyframes and the source's state (map reset). Not with a running thread.
-  void clearQueue();
+  /// Map reset (tracking lost before the map grew), before the map is cleared: requestReset()
+  /// then finishReset(). Afterwards no keyframe of the old map reaches detection.
+  void reset();
+  /// Drops the queued keyframes and every keyframe queued before this call that the thread
+  /// takes up later; returns at once.
+  void requestReset();
+  /// Waits for the keyframe in progress, then stops a running global BA and forgets the
+  /// source's state and the last loop (keyframe ids start again at 0 in the new map).
+  void finishReset();
+  /// Keyframes waiting for detection.
+  std::size_t queued() const { return queue_.size(); }
 
   /// Verification alone (no correction), for tests and for other callers.
   LoopVerification verify(const std::shared_ptr<KeyFrame>& keyframe,
@@ -103,7 +112,15 @@ class LoopClosing {
   const TimingStats& globalBATiming() const { return gba_timing_; }
 
  private:
+  /// A queued keyframe and the reset generation it was queued in.
+  struct Queued {
+    std::shared_ptr<KeyFrame> keyframe;
+    std::uint64_t generation = 0;
+  };
+
   void run();
+  /// Processes `item` unless a reset came after it was queued.
+  void take(const Queued& item);
   void process(const std::shared_ptr<KeyFrame>& keyframe);
   void correct(const std::shared_ptr<KeyFrame>& keyframe, LoopVerification& loop);
   /// Path length through the keyframes with ids from `first` to `last`.
@@ -120,8 +137,11 @@ class LoopClosing {
   LocalMapping& mapping_;
   std::unique_ptr<LoopCandidateSource> source_;
 
-  BoundedQueue<std::shared_ptr<KeyFrame>> queue_;
+  BoundedQueue<Queued> queue_;
   std::thread thread_;
+  std::atomic<std::uint64_t> generation_{0};  ///< resets requested so far
+  /// Held while one keyframe is processed (and by finishReset), so a reset never overlaps one.
+  std::mutex work_mutex_;
   std::uint64_t last_loop_keyframe_ = 0;
   bool any_loop_ = false;
 

@@ -20,6 +20,8 @@ class OrbLoopSource : public LoopCandidateSource {
   OrbLoopSource(const BowPlaceRecognizer& place, OrbLoopSourceSettings settings = {});
   std::string name() const override { return "orb (bag of words)"; }
   std::vector<LoopCandidate> candidates(const std::shared_ptr<KeyFrame>& keyframe) override;
+  /// Drops the consistent groups: their keyframe ids belong to the old map.
+  void reset() override { groups_.clear(); }
 
   /// Candidates before the consistency check (DetectLoopCandidates), for tests.
   std::vector<LoopCandidate> rawCandidates(const std::shared_ptr<KeyFrame>& keyframe) const;

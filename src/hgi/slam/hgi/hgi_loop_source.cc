@@ -36,6 +36,7 @@ std::shared_ptr<KeyFrame> HgiLoopSource::nearestKeyFrame(double timestamp, const
 std::vector<LoopCandidate> HgiLoopSource::candidates(const std::shared_ptr<KeyFrame>& keyframe) {
   auto fallback = fallback_->candidates(keyframe);
   const double t = keyframe->timestamp;
+  latest_timestamp_ = std::max(latest_timestamp_, t);
   // Matches of the HGI frames near the keyframe in time, each handed on once: a match the
   // thread delivers after this query (it lags) goes to a later keyframe still near it.
   const auto matches =
@@ -55,7 +56,7 @@ std::vector<LoopCandidate> HgiLoopSource::candidates(const std::shared_ptr<KeyFr
     out.push_back({kf, score, kHgiSourceName});
   };
   for (const HgiFrameResult& m : matches) {
-    if (!handed_on_.insert(m.frame).second) continue;
+    if (m.match_timestamp <= horizon_ || !handed_on_.insert(m.frame).second) continue;
     const auto matched = nearestKeyFrame(m.match_timestamp, *keyframe);
     if (!matched) {
       ++counts_.unmapped_matches;
@@ -70,7 +71,13 @@ std::vector<LoopCandidate> HgiLoopSource::candidates(const std::shared_ptr<KeyFr
 }
 
 void HgiLoopSource::skipped(const std::shared_ptr<KeyFrame>& keyframe) {
+  latest_timestamp_ = std::max(latest_timestamp_, keyframe->timestamp);
   fallback_->skipped(keyframe);
+}
+
+void HgiLoopSource::reset() {
+  fallback_->reset();
+  horizon_ = latest_timestamp_;
 }
 
 }  // namespace hgi::slam

@@ -7,6 +7,7 @@
 // the keyframe in time (the thread lags, skipped those triples, or the camera stood still),
 // the ORB source answers instead. Never waits for the HGI thread: it uses what was delivered.
 
+#include <limits>
 #include <memory>
 #include <string>
 #include <unordered_set>
@@ -41,6 +42,9 @@ class HgiLoopSource : public LoopCandidateSource {
   std::string name() const override;
   std::vector<LoopCandidate> candidates(const std::shared_ptr<KeyFrame>& keyframe) override;
   void skipped(const std::shared_ptr<KeyFrame>& keyframe) override;
+  /// Resets the fallback; HGI matches of frames up to the last keyframe seen are dropped from
+  /// now on: those frames belong to the old map (the HGI databases are per frame and stay).
+  void reset() override;
 
   /// The keyframe nearest in time to `timestamp` among the map's good keyframes older than
   /// `query`; null when none lies within the settings' gap.
@@ -53,6 +57,8 @@ class HgiLoopSource : public LoopCandidateSource {
   std::unique_ptr<LoopCandidateSource> fallback_;
   HgiSourceSettings settings_;
   std::unordered_set<std::size_t> handed_on_;  ///< HGI frames whose match was handed on
+  double latest_timestamp_ = -std::numeric_limits<double>::infinity();  ///< newest keyframe seen
+  double horizon_ = -std::numeric_limits<double>::infinity();  ///< matched frames up to it: old map
   HgiSourceCounts counts_;
 };
 

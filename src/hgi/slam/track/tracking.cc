@@ -319,6 +319,7 @@ void Tracking::createKeyFrame(Frame& frame) {
 
 void Tracking::resetMap() {
   mapping_.reset();
+  if (reset_listener_) reset_listener_();
   map_.clear();
   place_.clear();
   initializer_.reset();

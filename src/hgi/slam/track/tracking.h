@@ -5,6 +5,7 @@
 // it against the local map and decides whether the frame becomes a keyframe.
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -71,6 +72,9 @@ class Tracking {
   const std::vector<RelativePose>& relativePoses() const { return poses_; }
   int relocalizations() const { return relocalizations_; }
   int resets() const { return resets_; }
+  /// Called on a map reset once local mapping has dropped its queue and before the map is
+  /// cleared (System: loop closing drops its queue and state there, as ORB-SLAM2's Reset).
+  void setMapResetListener(std::function<void()> listener) { reset_listener_ = std::move(listener); }
   const TimingStats& trackTiming() const { return track_timing_; }
   const TimingStats& orbTiming() const { return orb_timing_; }
   const feature::OrbExtractor& extractor() const { return extractor_; }
@@ -111,6 +115,7 @@ class Tracking {
   bool keyframe_pending_ = false;  ///< a keyframe went to local mapping since the last frame
   std::vector<RelativePose> poses_;
   int relocalizations_ = 0, resets_ = 0;
+  std::function<void()> reset_listener_;
   TimingStats track_timing_, orb_timing_;
 };
 
