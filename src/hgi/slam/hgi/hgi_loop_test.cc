@@ -149,7 +149,9 @@ class FixedSource : public LoopCandidateSource {
     ++*queries_;
     return answer_;
   }
+  void reset() override { ++*resets_; }
   std::shared_ptr<int> queries_ = std::make_shared<int>(0);
+  std::shared_ptr<int> resets_ = std::make_shared<int>(0);
 
  private:
   std::vector<LoopCandidate> answer_;
@@ -221,6 +223,29 @@ TEST(HgiLoopSource, HandsOnTheMatchedKeyFrameAndItsNeighboursInsteadOfOrb) {
   EXPECT_EQ(source.counts().hgi_matches, 1);
   // A match is handed on once.
   EXPECT_TRUE(source.candidates(query).empty());
+}
+
+TEST(HgiLoopSource, AfterAMapResetDropsMatchesIntoTheOldMap) {
+  // The source saw keyframes up to t = 4 s before the reset; a later match to a frame at
+  // 2.1 s points into the old map (here still in the map, to show the horizon alone drops it),
+  // one to 6.0 s into the new one.
+  ChainMap m;
+  auto results = std::make_shared<HgiResults>();
+  results->add(Stored(8.2));
+  results->add(Accepted(8.5, 2.1, 0.9));
+  results->add(Accepted(8.6, 6.0, 0.7));
+  auto orb = std::make_unique<FixedSource>(std::vector<LoopCandidate>{});
+  const auto orb_resets = orb->resets_;
+  HgiLoopSource source(results, m.map, std::move(orb));
+  source.skipped(m.kfs[4]);
+  source.reset();
+  EXPECT_EQ(*orb_resets, 1);
+  auto ids = Ids(source.candidates(m.kfs[9]));
+  ASSERT_EQ(ids.size(), 3u);
+  EXPECT_EQ(ids[0], m.kfs[6]->id);
+  std::sort(ids.begin() + 1, ids.end());
+  EXPECT_EQ(ids[1], m.kfs[5]->id);
+  EXPECT_EQ(ids[2], m.kfs[7]->id);
 }
 
 TEST(HgiLoopSource, FallsBackToOrbWhenHgiStoredNothingNearTheKeyFrame) {
