@@ -29,6 +29,9 @@
 #   EUROC     real EuRoC sequence folders (space-separated, each holding mav0/)
 #   TUM       real TUM RGB-D / mono sequence folders (space-separated)
 #   FIGURES   modes whose top views are copied to DOCS/images/slam/    (default: orb hgi)
+#   SKIP_DONE 1: keep a run whose OUT/ROW/MODE/summary.json exists (a finished run) instead of
+#             running it again, so results accumulate over several invocations; 0 (default):
+#             every run is redone
 #   DOCS      where SLAM_TABLES.md and the figures go                    (docs)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -61,6 +64,10 @@ run_row() {  # input, row folder name, row label: one run per mode
   for mode in "${modes[@]}"; do
     local dir="$out/$row/$mode" extra=()
     case $mode in geometric | salient | hgi) extra=("${hgi_args[@]}") ;; esac
+    if [ "${SKIP_DONE:-0}" = 1 ] && [ -f "$dir/summary.json" ]; then
+      echo "== $label, --loop $mode: kept (SKIP_DONE=1, $dir/summary.json exists)"
+      continue
+    fi
     rm -rf "$dir"
     mkdir -p "$dir"
     echo "== $label, --loop $mode"

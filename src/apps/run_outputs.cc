@@ -117,6 +117,34 @@ void WriteLoops(const std::string& path, const std::vector<slam::LoopRecord>& lo
   }
 }
 
+// Every HGI frame's result and where each accepted match went: the inputs to tell why a
+// revisit was missed (no HGI match, no keyframe near the match, or rejected by verification).
+void WriteHgiDiagnostics(const std::string& frames_path, const std::string& matches_path,
+                         const slam::HgiResults& results, const slam::HgiLoopSource* source) {
+  std::ofstream frames(frames_path);
+  if (!frames) throw InputError(frames_path, "cannot write");
+  frames << "hgi_frame,timestamp,stored,accepted,match_frame,match_timestamp,score\n" << std::fixed;
+  for (const auto& r : results.all()) {
+    frames << r.frame << ',' << r.timestamp << ',' << r.stored << ',' << r.accepted << ',';
+    if (r.accepted) frames << r.match_frame << ',' << r.match_timestamp << ',' << r.score;
+    else frames << ",,";
+    frames << '\n';
+  }
+  if (!source) return;
+  std::ofstream matches(matches_path);
+  if (!matches) throw InputError(matches_path, "cannot write");
+  matches << "query_keyframe,query_frame,query_timestamp,hgi_frame,match_frame,match_timestamp,"
+             "score,mapped,mapped_keyframe,mapped_frame,candidates\n" << std::fixed;
+  for (const auto& h : source->handOns()) {
+    matches << h.query_keyframe << ',' << h.query_frame << ',' << h.query_timestamp << ','
+            << h.hgi_frame << ',' << h.match_frame << ',' << h.match_timestamp << ',' << h.score
+            << ',' << h.mapped << ',';
+    if (h.mapped) matches << h.mapped_keyframe << ',' << h.mapped_frame;
+    else matches << ',';
+    matches << ',' << h.candidates << '\n';
+  }
+}
+
 // The mean per-thread times of the paper's Table V: tracking per frame, local mapping per
 // keyframe, loop closing per keyframe it examined (detection, verification, correction and
 // essential graph; the global BA runs in a thread of its own and is reported apart).
@@ -266,6 +294,11 @@ std::optional<AteReport> WriteRunOutputs(const std::string& dir, const slam::Sys
     timing["hgi_thread_cpu_per_triple"] = ToJson(r.cpu);
     timing["hgi_triple_latency_wall"] = ToJson(r.latency);
     timing["hgi_stages_wall_per_triple"] = stages;
+    WriteHgiDiagnostics(file("hgi_frames.csv"), file("hgi_matches.csv"), *hgi->results(),
+                        system.hgiSource());
+  } else {
+    fs::remove(file("hgi_frames.csv"), ec);  // as loops.csv: no earlier run's files
+    fs::remove(file("hgi_matches.csv"), ec);
   }
   timing["per_thread_mean_ms"] = PerThreadMeans(tracking, mapping, closing);
   timing["wall_seconds"] = summary.wall_seconds;

@@ -53,10 +53,14 @@ std::vector<LoopCandidate> HgiLoopSource::candidates(const std::shared_ptr<KeyFr
   const auto hand_on = [&](const std::shared_ptr<KeyFrame>& kf, double score) {
     if (kf->isBad() || !taken.insert(kf->id).second) return;
     out.push_back({kf, score, kHgiSourceName});
+    ++hand_ons_.back().candidates;
   };
   for (const HgiFrameResult& m : matches) {
     if (!handed_on_.insert(m.frame).second) continue;
     const auto matched = nearestKeyFrame(m.match_timestamp, *keyframe);
+    hand_ons_.push_back({keyframe->id, keyframe->frame_id, t, m.frame, m.match_frame,
+                         m.match_timestamp, m.score, matched != nullptr,
+                         matched ? matched->id : 0, matched ? matched->frame_id : 0, 0});
     if (!matched) {
       ++counts_.unmapped_matches;
       continue;

@@ -7,6 +7,7 @@
 // the keyframe in time (the thread lags, skipped those triples, or the camera stood still),
 // the ORB source answers instead. Never waits for the HGI thread: it uses what was delivered.
 
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <unordered_set>
@@ -32,6 +33,19 @@ struct HgiSourceCounts {
   int unmapped_matches = 0;  ///< no keyframe near the matched frame in time
 };
 
+/// One accepted HGI match taken up by a keyframe query: where it went (the run's
+/// hgi_matches.csv, to tell a missed loop's cause: no match, no keyframe near, or handed on
+/// and rejected by verification).
+struct HgiHandOn {
+  std::uint64_t query_keyframe = 0, query_frame = 0;
+  double query_timestamp = 0;
+  std::size_t hgi_frame = 0, match_frame = 0;  ///< the HGI frame and its accepted match
+  double match_timestamp = 0, score = 0;
+  bool mapped = false;  ///< a keyframe lay near the matched frame in time
+  std::uint64_t mapped_keyframe = 0, mapped_frame = 0;
+  int candidates = 0;  ///< keyframes this match added to the query's candidates
+};
+
 class HgiLoopSource : public LoopCandidateSource {
  public:
   /// `fallback` is queried for every keyframe (its temporal consistency needs every query)
@@ -46,6 +60,8 @@ class HgiLoopSource : public LoopCandidateSource {
   /// `query`; null when none lies within the settings' gap.
   std::shared_ptr<KeyFrame> nearestKeyFrame(double timestamp, const KeyFrame& query) const;
   HgiSourceCounts counts() const { return counts_; }
+  /// Every match handed on (or left without a keyframe), in query order. Read after the run.
+  const std::vector<HgiHandOn>& handOns() const { return hand_ons_; }
 
  private:
   std::shared_ptr<const HgiResults> results_;
@@ -54,6 +70,7 @@ class HgiLoopSource : public LoopCandidateSource {
   HgiSourceSettings settings_;
   std::unordered_set<std::size_t> handed_on_;  ///< HGI frames whose match was handed on
   HgiSourceCounts counts_;
+  std::vector<HgiHandOn> hand_ons_;
 };
 
 }  // namespace hgi::slam

@@ -198,6 +198,7 @@ TEST(HgiLoopSource, HandsOnTheMatchedKeyFrameAndItsNeighboursInsteadOfOrb) {
   auto results = std::make_shared<HgiResults>();
   results->add(Stored(8.2));
   results->add(Accepted(8.5, 2.1, 0.9));  // matched frame nearest keyframe 2
+  results->add(Accepted(9.0, 14.0, 0.7));  // no older keyframe within 2 s of 14 s
   results->add(Accepted(10.5, 5.0, 0.8));  // 1.5 s after the query: for a later keyframe
   auto orb = std::make_unique<FixedSource>(std::vector<LoopCandidate>{{nullptr, 1.0, "orb"}});
   const auto orb_queries = orb->queries_;
@@ -219,8 +220,23 @@ TEST(HgiLoopSource, HandsOnTheMatchedKeyFrameAndItsNeighboursInsteadOfOrb) {
   }
   EXPECT_EQ(source.counts().hgi_queries, 1);
   EXPECT_EQ(source.counts().hgi_matches, 1);
+  EXPECT_EQ(source.counts().unmapped_matches, 1);
+  // The diagnostic log: where each match went.
+  const auto& log = source.handOns();
+  ASSERT_EQ(log.size(), 2u);
+  EXPECT_EQ(log[0].query_keyframe, query->id);
+  EXPECT_EQ(log[0].hgi_frame, 85u);
+  EXPECT_EQ(log[0].match_frame, 21u);
+  EXPECT_TRUE(log[0].mapped);
+  EXPECT_EQ(log[0].mapped_keyframe, m.kfs[2]->id);
+  EXPECT_EQ(log[0].mapped_frame, m.kfs[2]->frame_id);
+  EXPECT_EQ(log[0].candidates, 3);
+  EXPECT_EQ(log[1].hgi_frame, 90u);
+  EXPECT_FALSE(log[1].mapped);
+  EXPECT_EQ(log[1].candidates, 0);
   // A match is handed on once.
   EXPECT_TRUE(source.candidates(query).empty());
+  EXPECT_EQ(source.handOns().size(), 2u);
 }
 
 TEST(HgiLoopSource, FallsBackToOrbWhenHgiStoredNothingNearTheKeyFrame) {

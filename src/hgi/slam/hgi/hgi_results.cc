@@ -44,4 +44,9 @@ std::size_t HgiResults::size() const {
   return results_.size();
 }
 
+std::vector<HgiFrameResult> HgiResults::all() const {
+  std::lock_guard lock(mutex_);
+  return results_;
+}
+
 }  // namespace hgi::slam

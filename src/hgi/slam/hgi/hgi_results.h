@@ -27,6 +27,8 @@ class HgiResults {
   /// Whether a frame with from <= timestamp <= to was stored.
   bool storedWithin(double from, double to) const;
   std::size_t size() const;
+  /// Every result so far, in time order (the run's hgi_frames.csv).
+  std::vector<HgiFrameResult> all() const;
 
  private:
   mutable std::mutex mutex_;
