@@ -141,6 +141,31 @@ def loops_cell(run, notes, where, mode):
     return "%d / %s" % (loops.get("accepted", 0), DASH if false is None else str(false))
 
 
+def times_cell(run):
+    if run.summary is None:
+        return DASH
+    return " / ".join(DASH if v is None else "%.1f" % v for v in thread_times(run).values())
+
+
+def hgi_lines(label, cells, modes):
+    """One line per HGI-thread mode of a row."""
+    orb = cells.get("orb")
+    orb_ate = orb.summary.get("ate") if orb is not None and orb.summary else None
+    out = []
+    for m in modes:
+        s = cells[m].summary
+        if not s or "hgi" not in s:
+            continue
+        h, loops, ate = s["hgi"], s.get("loops", {}), s.get("ate")
+        ratio = ("%.3f" % (ate["rmse_m"] / orb_ate["rmse_m"])) if ate and orb_ate else DASH
+        out.append([label, m, "%d (%d)" % (h.get("triples_processed", 0), h.get("skipped_triples", 0)),
+                    str(h.get("stored_frames", 0)),
+                    "%.1f" % (h.get("database_bytes_per_stored_frame", 0) / 1024.0),
+                    "%d / %d" % (loops.get("accepted_from_hgi", 0),
+                                 loops.get("accepted_from_orb_fallback", 0)), ratio])
+    return out
+
+
 def markdown_table(header, rows):
     out = ["| " + " | ".join(header) + " |",
            "| --- |" + " ---: |" * (len(header) - 1)]
@@ -196,6 +221,20 @@ def build(runs_dir, row_names, modes):
         row.append(str(count))
         table_v.append(row)
     lines += markdown_table(["mode"] + threads + ["runs"], table_v)
+    lines += ["", "Per run, the same four thread times in ms (tracking / local mapping / loop "
+              "closing / HGI; \"%s\": the thread does not run in that mode):" % DASH, ""]
+    lines += markdown_table(["sequence"] + modes,
+                            [[label] + [times_cell(cells[m]) for m in modes]
+                             for label, cells in rows])
+    hgi_rows = [(label, cells) for label, cells in rows
+                if any(cells[m].summary and "hgi" in cells[m].summary for m in modes)]
+    if hgi_rows:
+        lines += ["", "HGI thread per run: triples processed (skipped), frames stored, KB per "
+                  "stored frame, accepted loops from the HGI source / the ORB fallback, and the "
+                  "ATE ratio to the orb run of the row:", ""]
+        lines += markdown_table(["sequence", "mode", "triples (skipped)", "stored", "KB / frame",
+                                 "loops hgi / fallback", "ATE / orb"],
+                                [r for label, cells in hgi_rows for r in hgi_lines(label, cells, modes)])
     if notes.texts:
         lines += ["", "Missing cells:", ""] + ["- " + n for n in notes.lines()]
     return lines
