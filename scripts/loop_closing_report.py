@@ -16,16 +16,7 @@ import csv
 import json
 import math
 import os
-
-
-def read_positions(path):
-    out = []
-    with open(path) as f:
-        for line in f:
-            v = [float(x) for x in line.split()]
-            if len(v) == 12:
-                out.append((v[3], v[7], v[11]))
-    return out
+from kitti_poses import positions as read_positions
 
 
 def revisit_frames(p, radius, min_gap, min_travel):

@@ -9,16 +9,7 @@ usage: scripts/scale_drift.py RUN_DIR [W]
 """
 import math
 import sys
-
-
-def positions(path):
-    out = []
-    with open(path) as f:
-        for line in f:
-            v = [float(x) for x in line.split()]
-            if len(v) == 12:
-                out.append((v[3], v[7], v[11]))
-    return out
+from kitti_poses import positions
 
 
 def main():

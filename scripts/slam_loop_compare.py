@@ -17,18 +17,9 @@ import csv
 import math
 import os
 import sys
+from kitti_poses import positions
 
 FALSE_LOOP_M = 10.0  # the tables' false-loop distance
-
-
-def positions(path):
-    out = []
-    with open(path) as f:
-        for line in f:
-            v = [float(x) for x in line.split()]
-            if len(v) == 12:
-                out.append((v[3], v[7], v[11]))
-    return out
 
 
 def rows(path):
