@@ -73,8 +73,11 @@ Neighbours FloatNeighbours(const cv::Mat& query, const cv::Mat& candidate) {
 }
 
 // Hamming distances with 64-bit popcounts; the popcnt clone runs where the CPU has it (the
-// default x86-64 target has no popcount instruction).
-#if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__)
+// default x86-64 target has no popcount instruction). Not under ThreadSanitizer or
+// AddressSanitizer: the clones' ifunc resolver runs at load time, before the sanitizer's
+// runtime is up, and crashes there (scripts/tsan.sh).
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__) && \
+    !defined(__SANITIZE_THREAD__) && !defined(__SANITIZE_ADDRESS__)
 __attribute__((target_clones("popcnt", "default")))
 #endif
 void AddBinaryNeighbours(const cv::Mat& query, const cv::Mat& candidate, int max_hamming,
