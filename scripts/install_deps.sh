@@ -9,7 +9,9 @@ packages=(cmake ninja-build ccache g++ pkg-config libopencv-dev libopencv-contri
 # 376 MB installed, under a minute). HGI_TORCH=0 skips it; HGI_TORCH_TOOLS=1 adds what
 # tools/export_superpoint_torch.py needs to write the TorchScript files.
 if [ "${HGI_TORCH:-1}" != "0" ]; then packages+=(libtorch-dev); fi
-if [ "${HGI_TORCH_TOOLS:-0}" = "1" ]; then packages+=(python3-torch python3-onnx python3-opencv); fi
+# python3-onnx and python3-opencv write the resized saliency copies (tools/make_saliency_models.sh).
+packages+=(python3-onnx python3-opencv)
+if [ "${HGI_TORCH_TOOLS:-0}" = "1" ]; then packages+=(python3-torch); fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
