@@ -7,6 +7,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh
+bash scripts/saliency_copies.sh
 out=${1:-demo_out}
 [ $# -gt 0 ] && shift
 ./build/src/hgi_slam demo --out "$out" "$@"

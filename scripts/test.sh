@@ -12,12 +12,5 @@ if [ -z "${HGI_TORCH_MODELS:-}" ] && [ -f "$here/${BUILD_DIR:-build}/models/supe
 fi
 echo "HGI_DATA=${HGI_DATA:-<unset>} HGI_MODELS=${HGI_MODELS:-<unset>} HGI_TORCH_MODELS=${HGI_TORCH_MODELS:-<unset>}"
 bash scripts/build.sh
-# The resized saliency copies are build outputs too (tools/make_saliency_models.sh, seconds):
-# made when the shared model and python3-onnx are there; without them the 640x480 original runs.
-models_out="$here/${BUILD_DIR:-build}/models"
-if [ -n "${HGI_MODELS:-}" ] && [ ! -f "$models_out/attention_center_saliency_320x96.onnx" ] &&
-  /usr/bin/python3 -c "import onnx, cv2" 2>/dev/null; then
-  bash tools/make_saliency_models.sh "$models_out" >/dev/null ||
-    echo "resized saliency copies not made (tools/make_saliency_models.sh failed); tests use the original"
-fi
+bash scripts/saliency_copies.sh
 ctest --test-dir "${BUILD_DIR:-build}" --output-on-failure -j "${JOBS:-2}" --timeout 600
