@@ -97,25 +97,8 @@ TEST(PoseGraph, ClosesASyntheticDriftingLoop) {
   // 80 cameras around a 50 m circle. Odometry shrinks its scale by 1% a step and turns 0.1
   // degree too far (monocular scale drift); the loop edge from the last camera to the first
   // carries the true relative similarity, as a verified loop does.
-  const int n = 80;
-  const double radius = 50;
   std::vector<geometry::Sim3> truth;
-  for (int i = 0; i < n; ++i) truth.push_back(CameraOnCircle(2 * kPi * i / n, radius));
-  const geometry::Sim3 drift_step(
-      Eigen::Quaterniond(Eigen::AngleAxisd(0.1 * kPi / 180, Eigen::Vector3d::UnitY())),
-      Eigen::Vector3d::Zero(), 0.99);
-  PoseGraph graph;
-  graph.nodes.push_back(truth[0]);
-  for (int i = 1; i < n; ++i) {
-    // S_ji (true relative motion from i-1 to i), corrupted by the drift.
-    const geometry::Sim3 S_rel = truth[i] * truth[i - 1].inverse();
-    const geometry::Sim3 measured = drift_step * S_rel;
-    graph.nodes.push_back(measured * graph.nodes.back());
-    graph.edges.push_back({static_cast<std::size_t>(i - 1), static_cast<std::size_t>(i), measured});
-  }
-  graph.fixed.assign(n, false);
-  graph.fixed[0] = true;
-  graph.edges.push_back({static_cast<std::size_t>(n - 1), 0, truth[0] * truth[n - 1].inverse()});
+  PoseGraph graph = DriftingCircle(&truth);
 
   const double before = PositionRmse(graph, truth);
   const double cost_before = PoseGraphCost(graph);
