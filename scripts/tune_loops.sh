@@ -10,9 +10,10 @@
 # Each SETTING is a quoted list of `hgi_slam loops` options ("" = the defaults), e.g.
 #   bash scripts/tune_loops.sh "" "--normaliser previous" "--storage-threshold 0.8"
 # Environment: OUT (/tmp/hgi-tune), VOCAB (build/vocabularies), WIDTH, RENDERS (/tmp/hgi-tune/renders),
-#   TRAINING (space-separated NAME=SPEC, SPEC "shape:SHAPE:SEED[:LATERAL]" or "kitti:NN:SEED";
-#   default: a two-lap block with a 2 m lateral offset on the second lap, seed 1004, and the
-#   KITTI 07 trajectory (the stop at the crossing) through the world of seed 2001).
+#   TRAINING (space-separated NAME=SPEC, SPEC "shape:SHAPE:SEED[:LATERAL]", "kitti:NN:SEED" or
+#   "path:SEQUENCE_FOLDER" for a render made elsewhere; default: a two-lap block with a 2 m
+#   lateral offset on the second lap, seed 1004, and the KITTI 07 trajectory (the stop at the
+#   crossing) through the world of seed 2001), MODE (all; one mode runs only that detector).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 hgi=./build/src/hgi_slam
@@ -33,7 +34,9 @@ render() {  # name, spec -> prints the sequence folder
   local name=$1 kind a b c
   IFS=: read -r kind a b c <<<"$2"
   local dir="$renders/$name"
-  if [ "$kind" = shape ]; then
+  if [ "$kind" = path ]; then
+    echo "$a"
+  elif [ "$kind" = shape ]; then
     [ -f "$dir/poses/00.txt" ] || nice -n 10 "$hgi" sim --shape "$a" --laps 2 --seed "$b" \
       --lateral-offset "${c:-0}" --out "$dir" >&2
     echo "$dir/sequences/00"
@@ -53,7 +56,7 @@ for item in $training; do
   for setting in "${settings[@]}"; do
     read -r -a args <<<"$setting"
     dir="$out/$name"
-    nice -n 10 "$hgi" loops "$seq" --mode all --out "$dir" --vocab "$vocab" "${models_args[@]}" \
+    nice -n 10 "$hgi" loops "$seq" --mode "${MODE:-all}" --out "$dir" --vocab "$vocab" "${models_args[@]}" \
       "${width_args[@]}" "${args[@]}" >/dev/null
     jq -r --arg name "$name" --arg setting "${setting:-defaults}" '
       .evaluation | to_entries[] | .key as $m | .value.travel_rule as $e |

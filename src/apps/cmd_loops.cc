@@ -44,6 +44,8 @@ struct LoopsOptions {
   bool verify = false, no_verify = false;
   int min_inliers = -1, verify_candidates = -1, max_hamming = -1, verify_max_features = -1;
   double verify_ratio = -1, ransac_threshold = -1, max_planar_ratio = -1;
+  int min_geometric_inliers = -1, consistency = -1, consistency_frames = -1;
+  double min_inlier_ratio = -1;
   std::string normaliser, verify_features;
 };
 
@@ -95,7 +97,13 @@ loop::LoopSettings DetectorSettings(const LoopsOptions& o, const io::Settings& s
   if (o.max_planar_ratio >= 0) v.max_planar_ratio = o.max_planar_ratio;
   if (o.most_inliers >= 0) v.most_inliers = o.most_inliers != 0;
   if (o.ransac_threshold >= 0) v.ransac_threshold_px = o.ransac_threshold;
+  if (o.min_geometric_inliers >= 0) v.min_geometric_inliers = o.min_geometric_inliers;
+  if (o.min_inlier_ratio >= 0) v.min_inlier_ratio = o.min_inlier_ratio;
   s.setVerification(v);
+  loop::ConsistencySettings c = s.consistency();
+  if (o.consistency >= 0) c.queries = static_cast<std::size_t>(o.consistency);
+  if (o.consistency_frames >= 0) c.max_frame_gap = o.consistency_frames;
+  s.setConsistency(c);
   s.validate("loops options");
   return s;
 }
@@ -137,7 +145,13 @@ nlohmann::json SettingsJson(const loop::LoopSettings& s) {
             {"max_features", s.verification().max_features},
             {"max_planar_ratio", s.verification().max_planar_ratio},
             {"most_inliers", s.verification().most_inliers},
-            {"max_hamming", s.verification().max_hamming}}}};
+            {"max_hamming", s.verification().max_hamming},
+            {"min_geometric_inliers", s.verification().min_geometric_inliers},
+            {"min_inlier_ratio", s.verification().min_inlier_ratio}}},
+          {"consistency",
+           {{"queries", s.consistency().queries},
+            {"max_frame_gap", s.consistency().max_frame_gap},
+            {"modes", "geometric, salient, hgi (orb: its own)"}}}};
 }
 
 std::uint64_t FileSize(const std::string& path) {
@@ -368,8 +382,18 @@ void RegisterLoopsCommand(CLI::App& app) {
   cmd->add_option("--min-inliers", o->min_inliers, "Verification: fundamental-matrix inliers");
   cmd->add_option("--verify-candidates", o->verify_candidates, "Verification: top candidates");
   cmd->add_option("--verify-features", o->verify_features,
-                  "Verification features: orb (centre frame, input resolution) or geometric "
-                  "(merged SuperPoint/SIFT set)");
+                  "Verification features: orb (centre frame, input resolution), geometric "
+                  "(merged SuperPoint/SIFT set) or both (each must pass)");
+  cmd->add_option("--min-geometric-inliers", o->min_geometric_inliers,
+                  "Verification with both feature sets: inliers of the geometric set");
+  cmd->add_option("--min-inlier-ratio", o->min_inlier_ratio,
+                  "Verification: smallest fraction of the matches that are inliers (0: no test)");
+  cmd->add_option("--consistency", o->consistency,
+                  "Consecutive queries whose verified candidates must chain (1: no test; "
+                  "geometric, salient, hgi)")
+      ->check(CLI::Range(1, 100));
+  cmd->add_option("--consistency-frames", o->consistency_frames,
+                  "Consistency: largest frame gap between the matches of consecutive queries");
   cmd->add_option("--verify-ratio", o->verify_ratio, "Verification: Lowe's ratio test");
   cmd->add_option("--ransac-threshold", o->ransac_threshold,
                   "Verification: RANSAC epipolar distance, px");

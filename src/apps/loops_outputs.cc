@@ -55,13 +55,14 @@ void WriteQueriesCsv(const std::string& path, const std::vector<loop::LoopQuery>
   auto out = OpenCsv(path);
   out << "query_frame,match_frame,score,geometric_score,salient_score,geometric_distance,"
          "salient_distance,eligible,accepted,stored,similarity_to_last_stored,inliers,"
-         "verified_candidates,homography_inliers\n";
+         "verified_candidates,homography_inliers,matches,geometric_inliers\n";
   for (const auto& q : queries)
     out << q.frame << ',' << q.match << ',' << Number(q.score) << ',' << Number(q.geometric_score)
         << ',' << Number(q.salient_score) << ',' << Number(q.geometric_distance) << ','
         << Number(q.salient_distance) << ',' << q.eligible << ',' << q.accepted << ',' << q.stored
         << ',' << Number(q.similarity_to_last_stored) << ',' << q.inliers << ','
-        << q.verified_candidates << ',' << q.homography_inliers << '\n';
+        << q.verified_candidates << ',' << q.homography_inliers << ',' << q.matches << ','
+        << q.geometric_inliers << '\n';
   if (!out) throw InputError(path, "write failed");
 }
 

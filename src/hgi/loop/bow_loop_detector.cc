@@ -8,7 +8,7 @@ namespace hgi::loop {
 BowLoopDetector::BowLoopDetector(LoopMode mode, bow::Scoring scoring,
                                  const BowLoopSettings& settings)
     : mode_(mode), settings_(settings), model_(scoring, settings.normaliser), gate_(settings.gating),
-      verifier_(settings.verification) {
+      verifier_(settings.verification), consistency_(settings.consistency) {
   if (mode != LoopMode::kGeometric && mode != LoopMode::kSalient)
     throw std::invalid_argument("BowLoopDetector: mode must be geometric or salient");
 }
@@ -24,11 +24,11 @@ LoopQuery BowLoopDetector::process(const LoopWords& words) {
   model_.beginQuery(query);
   const std::size_t stored = frames_.size();
   double best_raw = 0;
+  bow::EntryId reported = 0;
   if (stored >= settings_.gating.temporal_window) {
     const auto max_entry = static_cast<bow::EntryId>(stored - settings_.gating.temporal_window);
     std::size_t verified = 0;
     std::optional<VerificationResult> chosen;
-    bow::EntryId reported = 0;
     for (const auto& r : model_.candidates(query, settings_.candidates, max_entry)) {
       best_raw = std::max(best_raw, r.score);
       if (!gate_.admits(stored, r.entry) || verified >= verifier_.candidates()) continue;
@@ -36,7 +36,7 @@ LoopQuery BowLoopDetector::process(const LoopWords& words) {
       VerificationResult v;
       if (verifier_.enabled()) {
         ScopedStage verification(&q.times, "verification");
-        v = verifier_.verify(verifier_.select(words.features, words.orb_features), r.entry,
+        v = verifier_.verify(words.features, words.orb_features, r.entry,
                              verifier_.toBeat(chosen ? &*chosen : nullptr));
         ++q.verified_candidates;
       }
@@ -49,16 +49,16 @@ LoopQuery BowLoopDetector::process(const LoopWords& words) {
       (mode_ == LoopMode::kGeometric ? q.geometric_score : q.salient_score) = r.score;
       (mode_ == LoopMode::kGeometric ? q.geometric_distance : q.salient_distance) = d;
       q.eligible = eligible;
-      q.inliers = verifier_.enabled() ? v.inliers : -1;
-      q.homography_inliers = verifier_.enabled() ? v.homography_inliers : -1;
+      if (verifier_.enabled()) q.showVerification(v);
       q.accepted = eligible && q.score > settings_.threshold;
       reported = r.entry;
       if (!eligible) continue;
       chosen = v;
       if (!verifier_.enabled() || !verifier_.verifiesAll()) break;
     }
-    if (q.accepted) gate_.markClosed(reported);
   }
+  if (!consistency_.update(q.eligible ? q.match : -1)) q.eligible = q.accepted = false;
+  if (q.accepted) gate_.markClosed(reported);
   std::optional<double> to_last;
   if (stored > 0)
     to_last = FusionKernel(
@@ -66,7 +66,7 @@ LoopQuery BowLoopDetector::process(const LoopWords& words) {
   q.similarity_to_last_stored = to_last.value_or(-1);
   if (gate_.shouldStore(to_last)) {
     model_.add(query);
-    verifier_.store(verifier_.select(words.features, words.orb_features));
+    verifier_.store(words.features, words.orb_features);
     frames_.push_back(words.frame);
     q.stored = true;
   }

@@ -6,6 +6,7 @@
 
 #include <vector>
 
+#include "hgi/loop/consistency.h"
 #include "hgi/loop/fusion.h"
 #include "hgi/loop/gating.h"
 #include "hgi/loop/loop_detector.h"
@@ -20,6 +21,8 @@ struct BowLoopSettings {
   std::size_t candidates = 50;  ///< top database results examined (DLoopDetector: 50)
   /// Geometric verification of the top candidates (off: the best candidate).
   VerificationSettings verification;
+  /// Verified candidates of consecutive queries must chain (consistency.h; 1 query: off).
+  ConsistencySettings consistency;
 };
 
 class BowLoopDetector : public LoopDetector {
@@ -39,6 +42,7 @@ class BowLoopDetector : public LoopDetector {
   ModelDatabase model_;
   CandidateGate gate_;
   CandidateVerifier verifier_;
+  ConsistencyFilter consistency_;
   std::vector<std::size_t> frames_;
 };
 

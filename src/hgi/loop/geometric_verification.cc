@@ -112,11 +112,17 @@ Neighbours BinaryNeighbours(const cv::Mat& query, const cv::Mat& candidate, int 
 VerificationFeatureKind ParseVerificationFeatureKind(const std::string& name) {
   if (name == "geometric") return VerificationFeatureKind::kGeometric;
   if (name == "orb") return VerificationFeatureKind::kOrb;
-  throw InputError(name, "verification features must be geometric or orb");
+  if (name == "both") return VerificationFeatureKind::kBoth;
+  throw InputError(name, "verification features must be geometric, orb or both");
 }
 
 std::string ToString(VerificationFeatureKind kind) {
-  return kind == VerificationFeatureKind::kOrb ? "orb" : "geometric";
+  switch (kind) {
+    case VerificationFeatureKind::kGeometric: return "geometric";
+    case VerificationFeatureKind::kOrb: return "orb";
+    case VerificationFeatureKind::kBoth: return "both";
+  }
+  return "geometric";
 }
 
 VerificationFeatures FirstFeatures(const VerificationFeatures& features, std::size_t max_features) {
@@ -173,29 +179,59 @@ VerificationResult VerifyPair(const VerificationFeatures& all_query,
 }
 
 bool Passes(const VerificationResult& result, const VerificationSettings& settings) {
-  return result.inliers >= settings.min_inliers &&
+  const bool geometric_ok = settings.features != VerificationFeatureKind::kBoth ||
+                            result.geometric_inliers >= settings.min_geometric_inliers;
+  return result.inliers >= settings.min_inliers && geometric_ok &&
+         result.inliers >= settings.min_inlier_ratio * result.matches &&
          result.homography_inliers <= settings.max_planar_ratio * result.inliers;
 }
 
-void CandidateVerifier::store(const VerificationFeatures& features) {
-  if (!settings_.enabled) return;
-  VerificationFeatures first = FirstFeatures(features, settings_.max_features);
+namespace {
+
+VerificationFeatures StoredCopy(const VerificationFeatures& features, std::size_t max_features) {
+  VerificationFeatures first = FirstFeatures(features, max_features);
   first.descriptors = first.descriptors.clone();  // its own rows, not the caller's whole set
-  stored_.push_back(std::move(first));
+  return first;
 }
 
-VerificationResult CandidateVerifier::verify(const VerificationFeatures& query, std::size_t entry,
+}  // namespace
+
+void CandidateVerifier::store(const VerificationFeatures& geometric,
+                              const VerificationFeatures& orb) {
+  if (!settings_.enabled) return;
+  const bool uses_orb = UsesOrbFeatures(settings_.features);
+  stored_.push_back(StoredCopy(uses_orb ? orb : geometric, settings_.max_features));
+  if (settings_.features == VerificationFeatureKind::kBoth)
+    stored_geometric_.push_back(StoredCopy(geometric, settings_.max_features));
+}
+
+VerificationResult CandidateVerifier::verify(const VerificationFeatures& geometric,
+                                             const VerificationFeatures& orb, std::size_t entry,
                                              int to_beat) const {
   if (entry >= stored_.size()) throw std::out_of_range("CandidateVerifier: no such entry");
-  if (to_beat < settings_.min_inliers) return VerifyPair(query, stored_[entry], settings_);
-  VerificationSettings stricter = settings_;
-  stricter.min_inliers = to_beat + 1;
-  return VerifyPair(query, stored_[entry], stricter);
+  VerificationSettings primary = settings_;
+  if (to_beat >= settings_.min_inliers) primary.min_inliers = to_beat + 1;
+  const bool uses_orb = UsesOrbFeatures(settings_.features);
+  if (settings_.features != VerificationFeatureKind::kBoth)
+    return VerifyPair(uses_orb ? orb : geometric, stored_[entry], primary);
+  // Both sets: the merged geometric set first (about 100 points, a few times cheaper to match
+  // than the ORB set); a candidate it rejects cannot pass, so its ORB set is not matched.
+  VerificationSettings second = settings_;
+  second.min_inliers = settings_.min_geometric_inliers;
+  second.min_inlier_ratio = 0;  // the ratio and planar tests are the ORB set's
+  second.max_planar_ratio = 1;
+  const int geometric_inliers = VerifyPair(geometric, stored_geometric_[entry], second).inliers;
+  VerificationResult result;
+  if (geometric_inliers >= settings_.min_geometric_inliers)
+    result = VerifyPair(orb, stored_[entry], primary);
+  result.geometric_inliers = geometric_inliers;
+  return result;
 }
 
 std::size_t CandidateVerifier::storedBytes() const {
   std::size_t sum = 0;
   for (const auto& f : stored_) sum += f.bytes();
+  for (const auto& f : stored_geometric_) sum += f.bytes();
   return sum;
 }
 

@@ -20,10 +20,22 @@ namespace hgi::loop {
 enum class VerificationFeatureKind {
   kGeometric,  ///< the merged geometric set of the triple (what the geometric words come from)
   kOrb,        ///< the ORB features of the centre frame, at the input resolution
+  /// Both sets, each with its own inlier count: two independent detectors (SuperPoint on the
+  /// triple at the working width, ORB on the centre frame at the input resolution) must each
+  /// find a consistent epipolar geometry (docs/LOOPS.md, fifth round).
+  kBoth,
 };
-/// geometric, orb; throws InputError for anything else.
+/// geometric, orb, both; throws InputError for anything else.
 VerificationFeatureKind ParseVerificationFeatureKind(const std::string& name);
 std::string ToString(VerificationFeatureKind kind);
+/// Whether a frame's ORB features (LoopWords::orb_features) are needed.
+inline bool UsesOrbFeatures(VerificationFeatureKind kind) {
+  return kind != VerificationFeatureKind::kGeometric;
+}
+/// Whether a frame's merged geometric set (LoopWords::features) is needed.
+inline bool UsesGeometricFeatures(VerificationFeatureKind kind) {
+  return kind != VerificationFeatureKind::kOrb;
+}
 
 struct VerificationSettings {
   bool enabled = false;  ///< Loop.verify: off keeps the bag-of-words-only detectors
@@ -64,6 +76,14 @@ struct VerificationSettings {
   std::size_t max_features = 0;
   /// Binary descriptors: largest Hamming distance of a match (ORB-SLAM2's ORBmatcher::TH_LOW).
   int max_hamming = 50;
+  /// With `features` kBoth: inliers the merged geometric set needs besides the `min_inliers`
+  /// of the ORB set (ours; chosen on the training renders, docs/LOOPS.md, fifth round).
+  int min_geometric_inliers = 12;
+  /// Smallest fraction of the matches that are fundamental-matrix inliers (0: no test). A
+  /// true revisit explains most of its ratio-test matches; a look-alike street matched by
+  /// its repeated texture also matches many points that no single geometry explains (ours;
+  /// chosen on the training renders, docs/LOOPS.md, fifth round).
+  double min_inlier_ratio = 0;
 };
 
 /// The merged geometric features a stored frame keeps for verification.
@@ -83,6 +103,8 @@ struct VerificationResult {
   /// Of the matches, consistent with a RANSAC homography (computed only for the planar test,
   /// max_planar_ratio < 1, once `inliers` reaches min_inliers; else 0).
   int homography_inliers = 0;
+  /// With kBoth: fundamental-matrix inliers of the merged geometric set (-1: not computed).
+  int geometric_inliers = -1;
 };
 
 /// The first `max_features` of `features` (all for 0).
@@ -94,7 +116,8 @@ VerificationFeatures FirstFeatures(const VerificationFeatures& features, std::si
 VerificationResult VerifyPair(const VerificationFeatures& query, const VerificationFeatures& candidate,
                               const VerificationSettings& settings);
 
-/// Enough fundamental-matrix inliers, and not explained by one plane (max_planar_ratio).
+/// Enough fundamental-matrix inliers, a large enough inlier ratio, not explained by one plane
+/// (max_planar_ratio) and, with kBoth, enough inliers of the geometric set too.
 bool Passes(const VerificationResult& result, const VerificationSettings& settings);
 
 /// The verification stage of a detector: keeps each stored frame's features (when enabled)
@@ -104,19 +127,18 @@ class CandidateVerifier {
  public:
   explicit CandidateVerifier(const VerificationSettings& settings = {}) : settings_(settings) {}
   bool enabled() const { return settings_.enabled; }
-  /// Of a frame's two feature sets, the one these settings verify with.
-  const VerificationFeatures& select(const VerificationFeatures& geometric,
-                                     const VerificationFeatures& orb) const {
-    return settings_.features == VerificationFeatureKind::kOrb ? orb : geometric;
-  }
   /// How many candidates to verify per query (1 when disabled: the best is taken unverified).
   std::size_t candidates() const { return settings_.enabled ? settings_.candidates : 1; }
-  /// Keeps the first `max_features` of `features`.
-  void store(const VerificationFeatures& features);
-  /// `to_beat`: the inliers of the candidate chosen so far (most-inliers choice); a candidate
-  /// with no more matches than that cannot replace it, so its RANSAC is skipped (inliers 0).
-  VerificationResult verify(const VerificationFeatures& query, std::size_t entry,
-                            int to_beat = 0) const;
+  /// Keeps the first `max_features` of the frame's feature set(s) these settings verify with
+  /// (its merged geometric set and the ORB features of its centre frame).
+  void store(const VerificationFeatures& geometric, const VerificationFeatures& orb);
+  /// Verifies the query (its two sets, as for store) against stored entry `entry`. With
+  /// kBoth the ORB set gives `inliers` and is matched only when the geometric set (matched
+  /// first, the cheaper) passed; otherwise `inliers` and `matches` stay 0. `to_beat`: the inliers of the candidate chosen so far
+  /// (most-inliers choice); a candidate with no more matches than that cannot replace it, so
+  /// its RANSAC is skipped (inliers 0).
+  VerificationResult verify(const VerificationFeatures& geometric, const VerificationFeatures& orb,
+                            std::size_t entry, int to_beat = 0) const;
   /// What `to_beat` is after `chosen` (0 when none is chosen or the first passing one is kept).
   int toBeat(const VerificationResult* chosen) const {
     return chosen != nullptr && settings_.most_inliers ? chosen->inliers : 0;
@@ -133,7 +155,10 @@ class CandidateVerifier {
 
  private:
   VerificationSettings settings_;
+  /// Per stored entry: the ORB set for kOrb and kBoth, the geometric set for kGeometric.
   std::vector<VerificationFeatures> stored_;
+  /// Per stored entry with kBoth: the geometric set.
+  std::vector<VerificationFeatures> stored_geometric_;
 };
 
 }  // namespace hgi::loop

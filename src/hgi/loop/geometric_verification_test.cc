@@ -102,19 +102,74 @@ TEST_F(RenderedPairs, OrbFeaturesVerifyWithHammingMatching) {
   EXPECT_LE(with_h.homography_inliers, with_h.matches);
 }
 
+// Both sets must pass: the revisit does (SIFT stands in for the merged geometric set), the
+// other side of the block does not, and a geometric-set threshold above what the revisit's
+// SIFT matches give rejects it although its ORB set passes.
+TEST_F(RenderedPairs, BothFeatureSetsMustPass) {
+  VerificationSettings settings;
+  settings.enabled = true;
+  settings.features = VerificationFeatureKind::kBoth;
+  settings.min_inliers = 20;
+  settings.min_geometric_inliers = 12;
+  CandidateVerifier verifier(settings);
+  verifier.store(first_lap_, orb_first_lap_);
+  const VerificationResult revisit = verifier.verify(second_lap_, orb_second_lap_, 0);
+  const VerificationResult other = verifier.verify(elsewhere_, orb_elsewhere_, 0);
+  EXPECT_TRUE(verifier.passes(revisit))
+      << revisit.inliers << " ORB inliers, " << revisit.geometric_inliers << " geometric";
+  EXPECT_GE(revisit.geometric_inliers, settings.min_geometric_inliers);
+  EXPECT_FALSE(verifier.passes(other))
+      << other.inliers << " ORB inliers, " << other.geometric_inliers << " geometric";
+  // The geometric set alone decides when its threshold is above the revisit's inliers; it is
+  // matched first, and the ORB set is then not matched at all.
+  settings.min_geometric_inliers = revisit.geometric_inliers + 1;
+  CandidateVerifier stricter(settings);
+  stricter.store(first_lap_, orb_first_lap_);
+  const VerificationResult again = stricter.verify(second_lap_, orb_second_lap_, 0);
+  EXPECT_EQ(again.geometric_inliers, revisit.geometric_inliers);
+  EXPECT_EQ(again.inliers, 0);
+  EXPECT_EQ(again.matches, 0);
+  EXPECT_FALSE(stricter.passes(again));
+}
+
+// The inlier ratio: the revisit explains most of its matches, and a ratio above its own
+// fails it.
+TEST_F(RenderedPairs, InlierRatioTest) {
+  VerificationSettings settings;
+  settings.features = VerificationFeatureKind::kOrb;
+  const VerificationResult revisit = VerifyPair(orb_second_lap_, orb_first_lap_, settings);
+  ASSERT_GT(revisit.matches, 0);
+  const double ratio = static_cast<double>(revisit.inliers) / revisit.matches;
+  EXPECT_GT(ratio, 0.5);
+  settings.min_inlier_ratio = ratio - 0.01;
+  EXPECT_TRUE(Passes(revisit, settings));
+  settings.min_inlier_ratio = ratio + 0.01;
+  EXPECT_FALSE(Passes(revisit, settings));
+}
+
 TEST(VerificationFeatureKind, ParsesAndSelects) {
   EXPECT_EQ(ParseVerificationFeatureKind("orb"), VerificationFeatureKind::kOrb);
   EXPECT_EQ(ParseVerificationFeatureKind(ToString(VerificationFeatureKind::kGeometric)),
             VerificationFeatureKind::kGeometric);
   EXPECT_THROW(ParseVerificationFeatureKind("sift"), InputError);
+  EXPECT_EQ(ParseVerificationFeatureKind("both"), VerificationFeatureKind::kBoth);
+  EXPECT_EQ(ToString(VerificationFeatureKind::kBoth), "both");
+  // What a verifier stores: the selected set, or both sets.
   VerificationFeatures geometric, orb;
   geometric.points.resize(1);
   orb.points.resize(2);
-  VerificationSettings settings;
-  settings.features = VerificationFeatureKind::kOrb;
-  EXPECT_EQ(CandidateVerifier(settings).select(geometric, orb).points.size(), 2u);
-  settings.features = VerificationFeatureKind::kGeometric;
-  EXPECT_EQ(CandidateVerifier(settings).select(geometric, orb).points.size(), 1u);
+  const std::size_t point = sizeof(cv::Point2f);
+  for (const auto& [kind, bytes] :
+       {std::pair{VerificationFeatureKind::kOrb, 2 * point},
+        std::pair{VerificationFeatureKind::kGeometric, 1 * point},
+        std::pair{VerificationFeatureKind::kBoth, 3 * point}}) {
+    VerificationSettings settings;
+    settings.enabled = true;
+    settings.features = kind;
+    CandidateVerifier verifier(settings);
+    verifier.store(geometric, orb);
+    EXPECT_EQ(verifier.storedBytes(), bytes) << ToString(kind);
+  }
 }
 
 TEST_F(RenderedPairs, TooFewFeaturesGiveNoInliers) {

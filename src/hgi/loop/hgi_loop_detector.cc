@@ -13,7 +13,8 @@ HgiLoopDetector::HgiLoopDetector(bow::Scoring geometric_scoring, bow::Scoring sa
       geometric_(geometric_scoring, settings.geometric_normaliser),
       salient_(salient_scoring, settings.salient_normaliser),
       gate_(settings.gating),
-      verifier_(settings.verification) {}
+      verifier_(settings.verification),
+      consistency_(settings.consistency) {}
 
 double HgiLoopDetector::storageSimilarity(const LoopWords& words, bow::EntryId entry) const {
   const double dg = geometric_.constantDistance(geometric_.score(words.geometric, entry));
@@ -73,27 +74,27 @@ LoopQuery HgiLoopDetector::process(const LoopWords& words) {
     if (!scored.empty() && verifier_.enabled()) {
       ScopedStage verification(&q.times, "verification");
       report(scored.front(), false);  // unverified: shown, never a loop
-      const VerificationFeatures& query = verifier_.select(words.features, words.orb_features);
       const std::size_t n = std::min(scored.size(), verifier_.candidates());
       std::optional<VerificationResult> chosen;
       for (std::size_t i = 0; i < n; ++i) {
         const VerificationResult r =
-            verifier_.verify(query, scored[i].entry, verifier_.toBeat(chosen ? &*chosen : nullptr));
+            verifier_.verify(words.features, words.orb_features, scored[i].entry,
+                             verifier_.toBeat(chosen ? &*chosen : nullptr));
         ++q.verified_candidates;
         // The best candidate's inliers are shown should none pass.
-        if (i == 0) q.inliers = r.inliers, q.homography_inliers = r.homography_inliers;
+        if (i == 0) q.showVerification(r);
         if (!verifier_.passes(r) || !verifier_.prefers(r, chosen ? &*chosen : nullptr)) continue;
         report(scored[i], true);
-        q.inliers = r.inliers;
-        q.homography_inliers = r.homography_inliers;
+        q.showVerification(r);
         chosen = r;
         if (!verifier_.verifiesAll()) break;
       }
     }
-    if (q.accepted) {
-      const auto it = std::find(frames_.begin(), frames_.end(), static_cast<std::size_t>(q.match));
-      gate_.markClosed(static_cast<std::size_t>(it - frames_.begin()));
-    }
+  }
+  if (!consistency_.update(q.eligible ? q.match : -1)) q.eligible = q.accepted = false;
+  if (q.accepted) {
+    const auto it = std::find(frames_.begin(), frames_.end(), static_cast<std::size_t>(q.match));
+    gate_.markClosed(static_cast<std::size_t>(it - frames_.begin()));
   }
   std::optional<double> to_last;
   if (stored > 0) to_last = storageSimilarity(words, static_cast<bow::EntryId>(stored - 1));
@@ -101,7 +102,7 @@ LoopQuery HgiLoopDetector::process(const LoopWords& words) {
   if (gate_.shouldStore(to_last)) {
     geometric_.add(words.geometric);
     salient_.add(words.salient);
-    verifier_.store(verifier_.select(words.features, words.orb_features));
+    verifier_.store(words.features, words.orb_features);
     frames_.push_back(words.frame);
     q.stored = true;
   }

@@ -3,7 +3,8 @@
 // union of both databases' top candidates is scored by the fusion formula
 //   s = F(|d_s - d_g|) F(w_s d_s + w_g d_g),
 // the best candidate is a loop when s > s_th. With verification on, the top candidates by s
-// are verified best first and the first that passes is the one the threshold applies to. Gating (temporal window, already closed) and the
+// are verified best first and the first that passes is the one the threshold applies to; with
+// a consistency test (consistency.h) it counts only when the queries before it chain. Gating (temporal window, already closed) and the
 // storage policy are those of gating.h.
 //
 // The temporal window counts stored frames, not HGI frames: a stopped camera stores nothing
@@ -12,6 +13,7 @@
 
 #include <vector>
 
+#include "hgi/loop/consistency.h"
 #include "hgi/loop/fusion.h"
 #include "hgi/loop/gating.h"
 #include "hgi/loop/loop_detector.h"
@@ -29,6 +31,8 @@ struct HgiLoopSettings {
   std::size_t candidates_per_model = 50;
   /// Geometric verification of the top fused candidates (off: the best fused candidate).
   VerificationSettings verification;
+  /// Verified candidates of consecutive queries must chain (consistency.h; 1 query: off).
+  ConsistencySettings consistency;
 };
 
 class HgiLoopDetector : public LoopDetector {
@@ -50,6 +54,7 @@ class HgiLoopDetector : public LoopDetector {
   ModelDatabase salient_;
   CandidateGate gate_;
   CandidateVerifier verifier_;
+  ConsistencyFilter consistency_;
   std::vector<std::size_t> frames_;  ///< frame index of each stored entry
 };
 

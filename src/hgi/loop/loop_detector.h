@@ -47,8 +47,17 @@ struct LoopQuery {
   /// many candidates were verified.
   int inliers = -1;
   int homography_inliers = -1;  ///< of the reported candidate (VerificationResult)
+  int matches = -1;             ///< ratio-test matches of the reported candidate
+  int geometric_inliers = -1;   ///< with both feature sets: the geometric set's inliers
   int verified_candidates = 0;
   StageTimes times;  ///< the detector's own stages ("fusion", "verification")
+  /// Shows a verification result (inliers, matches, ...) as the reported candidate's.
+  void showVerification(const VerificationResult& r) {
+    inliers = r.inliers;
+    homography_inliers = r.homography_inliers;
+    matches = r.matches;
+    geometric_inliers = r.geometric_inliers;
+  }
 };
 
 enum class LoopMode { kOrb, kGeometric, kSalient, kHgi };

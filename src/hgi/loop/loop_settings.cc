@@ -23,8 +23,8 @@ LoopSettings::LoopSettings() {
   // the training renders it raised HGI's recall at 100% precision from 71.7% to 99.3% (block
   // loop) and from 10% to 30% (k07s2001).
   // Third round: the centre frame's ORB features give true revisits 60-170 inliers where the
-  // SuperPoint set gave under 20, but look-alike facades of the evaluation renders pass too;
-  // the defaults below stay the second round's (loop_settings.h).
+  // SuperPoint set gave under 20, but look-alike facades of the evaluation renders pass too.
+  // Fifth round: both sets must pass and 3 consecutive queries must chain (loop_settings.h).
   VerificationSettings verification = hgi.verification;
   verification.enabled = true;
   verification.features = kVerificationFeatures;
@@ -32,7 +32,10 @@ LoopSettings::LoopSettings() {
   verification.min_inliers = kVerificationMinInliers;
   verification.candidates = kVerificationCandidates;
   verification.most_inliers = kVerificationMostInliers;
+  verification.min_geometric_inliers = kVerificationMinGeometricInliers;
+  verification.min_inlier_ratio = kVerificationMinInlierRatio;
   setVerification(verification);
+  setConsistency({kConsistencyQueries, kConsistencyMaxFrameGap});
   hgi.fusion.threshold = kHgiThreshold;
   geometric.threshold = kGeometricThreshold;
   salient.threshold = kSalientThreshold;
@@ -83,6 +86,12 @@ void LoopSettings::setVerification(const VerificationSettings& verification) {
   hgi.verification = verification;
 }
 
+void LoopSettings::setConsistency(const ConsistencySettings& consistency) {
+  geometric.consistency = consistency;
+  salient.consistency = consistency;
+  hgi.consistency = consistency;
+}
+
 LoopSettings LoopSettings::FromSettings(const io::Settings& s) {
   LoopSettings o;
   o.setTemporalWindow(static_cast<std::size_t>(
@@ -115,7 +124,15 @@ LoopSettings LoopSettings::FromSettings(const io::Settings& s) {
   const int max_features = s.getInt("Loop.verify.maxFeatures", static_cast<int>(v.max_features));
   if (max_features < 0) throw InputError("Loop.verify.maxFeatures", "must not be negative");
   v.max_features = static_cast<std::size_t>(max_features);
+  v.min_geometric_inliers = s.getInt("Loop.verify.minGeometricInliers", v.min_geometric_inliers);
+  v.min_inlier_ratio = s.getDouble("Loop.verify.minInlierRatio", v.min_inlier_ratio);
   o.setVerification(v);
+  ConsistencySettings c = o.consistency();
+  const int queries = s.getInt("Loop.consistency", static_cast<int>(c.queries));
+  if (queries < 1) throw InputError("Loop.consistency", "must be at least 1 query");
+  c.queries = static_cast<std::size_t>(queries);
+  c.max_frame_gap = s.getInt("Loop.consistencyFrames", static_cast<int>(c.max_frame_gap));
+  o.setConsistency(c);
   return o;
 }
 
@@ -141,6 +158,12 @@ void LoopSettings::validate(const std::string& origin) const {
   check(v.max_hamming >= 0 && v.max_hamming <= 256,
         "the verification's largest Hamming distance must be in [0, 256]");
   check(orb.consistency >= 0, "the ORB consistency count must not be negative");
+  check(v.min_geometric_inliers >= 8,
+        "geometric verification needs at least 8 geometric-set inliers (8-point F)");
+  check(v.min_inlier_ratio >= 0 && v.min_inlier_ratio <= 1,
+        "the verification's inlier ratio must be in [0, 1]");
+  check(consistency().queries >= 1, "the consistency test needs at least 1 query");
+  check(consistency().max_frame_gap >= 0, "the consistency frame gap must not be negative");
 }
 
 std::unique_ptr<LoopDetector> CreateLoopDetector(LoopMode mode, const LoopSettings& settings,

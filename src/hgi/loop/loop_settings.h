@@ -22,19 +22,28 @@ struct LoopSettings {
   static constexpr double kHgiThreshold = 0.643;        ///< s_th on raw L1 scores
   static constexpr double kGeometricThreshold = 0.648;  ///< F(d) of the geometric mode
   static constexpr double kSalientThreshold = 0.637;    ///< F(d) of the salient mode
-  /// Verification defaults: the second round's (the merged SuperPoint set, 20 inliers, the
-  /// first of 5 candidates that passes, already-closed gating on). The third round's ORB
-  /// setting (Loop.verify.features: orb, maxFeatures 500, minInliers 40, mostInliers true,
-  /// Loop.skipClosed false) won on the training renders but lost precision on every
-  /// evaluation render (look-alike facades pass with 40-74 ORB inliers), so it is not the
-  /// default (docs/LOOPS.md, third round).
-  static constexpr VerificationFeatureKind kVerificationFeatures =
-      VerificationFeatureKind::kGeometric;
+  /// Verification defaults, fifth round (docs/LOOPS.md, "Fifth round"), chosen on the pooled
+  /// training renders (five renders, 702 loop queries, the KITTI 00/02/05 trajectories through
+  /// the world of seed 2002 holding the look-alike streets the earlier two lacked): both
+  /// feature sets must pass (all ORB features of the centre frame, 30 inliers; the merged
+  /// SuperPoint set, 10 inliers), the verified candidate with the most ORB inliers of the top
+  /// 5, no already-closed gating, and 3 consecutive queries whose candidates chain. The
+  /// highest pooled recall at which every training render keeps precision >= 95%.
+  static constexpr VerificationFeatureKind kVerificationFeatures = VerificationFeatureKind::kBoth;
   static constexpr std::size_t kVerificationMaxFeatures = 0;  ///< all
-  static constexpr int kVerificationMinInliers = 20;
+  static constexpr int kVerificationMinInliers = 30;          ///< of the ORB set
   static constexpr std::size_t kVerificationCandidates = 5;
-  static constexpr bool kVerificationMostInliers = false;
-  static constexpr bool kSkipClosed = true;  ///< DESIGN.md section 3
+  static constexpr bool kVerificationMostInliers = true;
+  /// Already-closed gating off (DESIGN.md section 3 has it on): with the stronger
+  /// verification it only cost recall on the training renders (docs/LOOPS.md, third round).
+  static constexpr bool kSkipClosed = false;
+  /// The geometric set's inliers with both sets; the inlier ratio test is off (true and
+  /// look-alike candidates overlapped: 0.54-0.98 against 0.57-0.92 on k00s2002); 3
+  /// consecutive queries (ORB-SLAM2's mnCovisibilityConsistencyTh) within 30 frames.
+  static constexpr int kVerificationMinGeometricInliers = 10;
+  static constexpr double kVerificationMinInlierRatio = 0;
+  static constexpr std::size_t kConsistencyQueries = 3;
+  static constexpr long kConsistencyMaxFrameGap = 30;
   /// The same rule without verification (`--no-verify` users pass these): HGI 0.655, one
   /// model 0.66 (docs/LOOPS.md, first round).
   static constexpr double kUnverifiedHgiThreshold = 0.655;
@@ -54,7 +63,9 @@ struct LoopSettings {
   /// Loop.salientNormaliser, Loop.quantile, Loop.verify, Loop.verify.candidates,
   /// Loop.verify.minInliers, Loop.verify.ratio, Loop.verify.ransacThreshold,
   /// Loop.verify.features, Loop.verify.maxFeatures, Loop.verify.maxHamming,
-  /// Loop.verify.maxPlanarRatio, Loop.verify.mostInliers, Loop.hgi.threshold, Loop.geometric.threshold,
+  /// Loop.verify.maxPlanarRatio, Loop.verify.mostInliers, Loop.verify.minGeometricInliers,
+  /// Loop.verify.minInlierRatio, Loop.consistency, Loop.consistencyFrames,
+  /// Loop.hgi.threshold, Loop.geometric.threshold,
   /// Loop.salient.threshold, Loop.orb.threshold, Loop.orb.storageThreshold,
   /// Loop.orb.consistency.
   static LoopSettings FromSettings(const io::Settings& settings);
@@ -77,6 +88,10 @@ struct LoopSettings {
   /// passed its consistency check).
   void setVerification(const VerificationSettings& verification);
   const VerificationSettings& verification() const { return hgi.verification; }
+  /// Sets the temporal consistency of the geometric, salient and HGI modes (the ORB mode has
+  /// its own, Loop.orb.consistency).
+  void setConsistency(const ConsistencySettings& consistency);
+  const ConsistencySettings& consistency() const { return hgi.consistency; }
 
  private:
   /// The gating of every mode, ORB first (the setters above apply one value to all of them).

@@ -110,20 +110,19 @@ LoopQuery OrbLoopDetector::process(const LoopWords& words) {
     if (verifier_.enabled() && !consistent_bests.empty()) {
       ScopedStage verification(&q.times, "verification");
       q.eligible = false;  // the best consistent candidate stays reported, unverified
-      const VerificationFeatures& query = verifier_.select(words.features, words.orb_features);
       const std::size_t n = std::min(consistent_bests.size(), verifier_.candidates());
       std::optional<VerificationResult> chosen;
       for (std::size_t i = 0; i < n; ++i) {
-        const VerificationResult r = verifier_.verify(
-            query, consistent_bests[i], verifier_.toBeat(chosen ? &*chosen : nullptr));
+        const VerificationResult r =
+            verifier_.verify(words.features, words.orb_features, consistent_bests[i],
+                             verifier_.toBeat(chosen ? &*chosen : nullptr));
         ++q.verified_candidates;
-        if (i == 0) q.inliers = r.inliers, q.homography_inliers = r.homography_inliers;
+        if (i == 0) q.showVerification(r);
         if (!verifier_.passes(r) || !verifier_.prefers(r, chosen ? &*chosen : nullptr)) continue;
         q.match = static_cast<long>(frames_[consistent_bests[i]]);
         q.score = score_of[consistent_bests[i]];
         q.eligible = true;
-        q.inliers = r.inliers;
-        q.homography_inliers = r.homography_inliers;
+        q.showVerification(r);
         chosen = r;
         if (!verifier_.verifiesAll()) break;
       }
@@ -140,7 +139,7 @@ LoopQuery OrbLoopDetector::process(const LoopWords& words) {
   const bool store = stored == 0 || q.similarity_to_last_stored < settings_.storage_threshold;
   if (store) {
     model_.add(words.orb);
-    verifier_.store(verifier_.select(words.features, words.orb_features));
+    verifier_.store(words.features, words.orb_features);
     frames_.push_back(words.frame);
     q.stored = true;
   }

@@ -63,7 +63,7 @@ std::unique_ptr<HgiLoopThread> CreateHgiLoopThread(const HgiThreadOptions& o,
   auto words = std::make_unique<loop::LoopWordsExtractor>(
       std::move(features), feature::OrbSettings::FromSettings(settings), std::move(vocabularies),
       detector_settings.verification().enabled, o.mode == loop::LoopMode::kOrb,
-      detector_settings.verification().features == loop::VerificationFeatureKind::kOrb);
+      loop::UsesOrbFeatures(detector_settings.verification().features));
   return std::make_unique<HgiLoopThread>(std::move(words), std::move(detector), thread, backends);
 }
 
