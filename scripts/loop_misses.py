@@ -12,6 +12,9 @@ loops the run wrote (the temporal window counts stored frames, as the detectors 
   no true frame stored (storage/window)  no stored frame outside the window is a true match
   true frames all closed (gating)        every true stored frame was matched earlier
   true best, failed verification         the reported candidate is true, no candidate passed
+  true, verified, not consistent         the reported candidate is true and has the inliers
+                                         (--min-inliers, --min-geometric-inliers) but the
+                                         queries before it did not chain (consistency.h)
   true, verified, below threshold        the reported candidate is true and passed
   false best, verified (ranking)         a false candidate passed and was reported
   none of top N verified                 the reported candidate is false, none passed
@@ -32,6 +35,8 @@ def main():
     parser.add_argument("--radius", type=float, default=6.0)
     parser.add_argument("--min-gap", type=int, default=50)
     parser.add_argument("--min-travel", type=float, default=30.0)
+    parser.add_argument("--min-inliers", type=int, default=30)
+    parser.add_argument("--min-geometric-inliers", type=int, default=10)
     parser.add_argument("-v", action="store_true")
     args = parser.parse_args()
 
@@ -67,7 +72,13 @@ def main():
             elif all(j in closed for j in true_stored):
                 c = "true frames all closed (gating)"
             elif m >= 0 and is_pair(i, m):
-                c = "true, verified, below threshold" if eligible else "true best, failed verification"
+                inliers = int(r["inliers"])
+                geometric = int(r.get("geometric_inliers", "-1") or -1)
+                verified = inliers >= args.min_inliers and (
+                    geometric < 0 or geometric >= args.min_geometric_inliers)
+                c = ("true, verified, below threshold" if eligible else
+                     "true, verified, not consistent" if verified else
+                     "true best, failed verification")
             else:
                 c = "false best, verified (ranking)" if eligible else "none of top N verified"
             classes[c] += 1
