@@ -1,0 +1,101 @@
+#!/usr/bin/env python3
+"""Offline sweep of stricter verification and consistency checks over `hgi_slam loops` runs
+made with the loosest ones (docs/LOOPS.md, fifth round): each query's reported candidate is
+kept when its ORB inliers, SuperPoint-set inliers and fused score reach the thresholds and
+the candidates of the `k` queries ending with it chain (consistency.h); pooled and
+per-run TP / FP for each row. Exact for the ORB threshold of the run, an approximation for
+the others (a stricter check can report another candidate).
+
+    python3 scripts/loop_check_sweep.py [--threshold 0.643] [--gap 30] [--bold ORB,GEO,K] \\
+        [--rows "ORB,GEO,K ..."] [--label LABEL] NAME=POSES.txt:RUN/hgi/queries.csv ...
+
+The runs need `--verify-features both` (the `geometric_inliers` column of queries.csv) and
+`--skip-closed 0`. Ground truth as scripts/loop_misses.py (6 m, more than 50 frames, 30 m).
+"""
+import argparse
+import csv
+import math
+
+
+def load(poses, queries, min_gap=50, min_travel=30.0, radius=6.0):
+    pos = []
+    for line in open(poses):
+        v = [float(x) for x in line.split()]
+        pos.append((v[3], v[7], v[11]))
+    travel = [0.0]
+    for i in range(1, len(pos)):
+        travel.append(travel[-1] + math.dist(pos[i], pos[i - 1]))
+
+    def is_pair(i, j):
+        return (i - j > min_gap and travel[i] - travel[j] >= min_travel
+                and math.dist(pos[i], pos[j]) <= radius)
+
+    cells = {}  # frames by ground cell of the radius, for the "has a loop" test
+    for j, p in enumerate(pos):
+        cells.setdefault((int(p[0] // radius), int(p[2] // radius)), []).append(j)
+
+    def has_loop(i):
+        gx, gz = int(pos[i][0] // radius), int(pos[i][2] // radius)
+        return any(j < i and is_pair(i, j) for dx in (-1, 0, 1) for dz in (-1, 0, 1)
+                   for j in cells.get((gx + dx, gz + dz), []))
+
+    rows = []
+    for r in csv.DictReader(open(queries)):
+        i, m = int(r["query_frame"]), int(r["match_frame"])
+        rows.append(dict(m=m, eligible=r["eligible"] == "1", s=float(r["score"]),
+                         inliers=int(r["inliers"]), geometric=int(r["geometric_inliers"]),
+                         true=m >= 0 and is_pair(i, m), loop=has_loop(i)))
+    return rows
+
+
+def evaluate(rows, orb_min, geometric_min, k, gap, threshold):
+    tp = fp = chain = 0
+    last = -1
+    for r in rows:
+        ok = r["eligible"] and r["inliers"] >= orb_min and r["geometric"] >= geometric_min
+        m = r["m"] if ok else -1
+        if m < 0:
+            chain = 0
+        elif chain > 0 and abs(m - last) <= gap:
+            chain += 1
+        else:
+            chain = 1
+        last = m
+        if ok and chain >= k and r["s"] > threshold:
+            tp, fp = tp + r["true"], fp + (not r["true"])
+    return tp, fp, sum(r["loop"] for r in rows)
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--threshold", type=float, default=0.643)
+    parser.add_argument("--gap", type=int, default=30)
+    parser.add_argument("--label", default="")
+    parser.add_argument("--bold", default="")
+    parser.add_argument("--rows", default="20,8,1 40,8,1 60,8,1 20,12,1 20,15,1 20,20,1 20,8,2 "
+                        "20,8,3 20,10,3 30,10,3 40,10,3 30,10,2 50,12,2 30,10,4",
+                        help="space-separated ORB,GEO,K rows")
+    parser.add_argument("runs", nargs="+")
+    args = parser.parse_args()
+    names, runs = [], []
+    for spec in args.runs:
+        name, rest = spec.split("=", 1)
+        poses, queries = rest.split(":", 1)
+        names.append(name)
+        runs.append(load(poses, queries))
+    print("| ORB features | ORB inliers | SuperPoint-set inliers | consecutive queries | pooled TP / FP "
+          "| pooled P / R | lowest P of a render | TP/FP per render (" + ", ".join(names) + ") |")
+    print("| --- | --- | --- | --- | --- | --- | --- | --- |")
+    for row in args.rows.split():
+        orb_min, geometric_min, k = (int(x) for x in row.split(","))
+        per = [evaluate(r, orb_min, geometric_min, k, args.gap, args.threshold) for r in runs]
+        tp, fp, pos = (sum(p[n] for p in per) for n in range(3))
+        lowest = min((a / (a + b) if a + b else 1.0) for a, b, _ in per)
+        mark = "**" if row == args.bold else ""
+        print(f"| {mark}{args.label}{mark} | {orb_min} | {geometric_min} | {k} | {tp} / {fp} | "
+              f"{100 * tp / max(tp + fp, 1):.1f} / {100 * tp / max(pos, 1):.1f} | {100 * lowest:.1f} | "
+              + ", ".join(f"{a}/{b}" for a, b, _ in per) + " |")
+
+
+if __name__ == "__main__":
+    main()
