@@ -134,9 +134,9 @@ class CandidateVerifier {
   void store(const VerificationFeatures& geometric, const VerificationFeatures& orb);
   /// Verifies the query (its two sets, as for store) against stored entry `entry`. With
   /// kBoth the ORB set gives `inliers` and is matched only when the geometric set (matched
-  /// first, the cheaper) passed; otherwise `inliers` and `matches` stay 0. `to_beat`: the inliers of the candidate chosen so far
-  /// (most-inliers choice); a candidate with no more matches than that cannot replace it, so
-  /// its RANSAC is skipped (inliers 0).
+  /// first, the cheaper) passed; otherwise `inliers` and `matches` stay 0. `to_beat`: the
+  /// inliers of the candidate chosen so far (most-inliers choice); a candidate with no more
+  /// matches than that cannot replace it, so its RANSAC is skipped (inliers 0).
   VerificationResult verify(const VerificationFeatures& geometric, const VerificationFeatures& orb,
                             std::size_t entry, int to_beat = 0) const;
   /// What `to_beat` is after `chosen` (0 when none is chosen or the first passing one is kept).

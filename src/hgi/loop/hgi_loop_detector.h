@@ -3,9 +3,10 @@
 // union of both databases' top candidates is scored by the fusion formula
 //   s = F(|d_s - d_g|) F(w_s d_s + w_g d_g),
 // the best candidate is a loop when s > s_th. With verification on, the top candidates by s
-// are verified best first and the first that passes is the one the threshold applies to; with
-// a consistency test (consistency.h) it counts only when the queries before it chain. Gating (temporal window, already closed) and the
-// storage policy are those of gating.h.
+// are verified best first and the first that passes (or the one with the most inliers) is the
+// one the threshold applies to; with a consistency test (consistency.h) it counts only when the
+// queries before it chain. Gating (temporal window, already closed) and the storage policy are
+// those of gating.h.
 //
 // The temporal window counts stored frames, not HGI frames: a stopped camera stores nothing
 // new (its frames are too similar to the last stored one), so the place where it stopped stays

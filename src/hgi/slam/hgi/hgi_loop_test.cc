@@ -358,7 +358,8 @@ HgiRun RunWithHgi(std::size_t frames) {
   auto hgi = std::make_unique<HgiLoopThread>(
       std::make_unique<loop::LoopWordsExtractor>(MakeFeatures(), feature::OrbSettings{}, vocabularies,
                                                  loop_settings.verification().enabled, false,
-                                                 loop::UsesOrbFeatures(loop_settings.verification().features)),
+                                                 loop::UsesOrbFeatures(
+                                                     loop_settings.verification().features)),
       loop::CreateLoopDetector(loop::LoopMode::kHgi, loop_settings, vocabularies), HgiThreadSettings{});
   r.system = std::make_unique<System>(HalfKitti(), SlamSettings{}, SystemOptions{true}, std::move(place),
                                       std::move(orb), std::move(hgi));
