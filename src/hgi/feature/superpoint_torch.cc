@@ -30,12 +30,17 @@ bool CpuHasVnni() {
 
 }  // namespace
 
-std::string TorchSuperPointUnavailable(bool int8) {
-  if (!TorchSuperPointBuilt())
-    return "this build has no libtorch (install libtorch-dev and rebuild)";
-  if (int8 && !CpuHasVnni())
+TorchSupport TorchSupportHere() { return {TorchSuperPointBuilt(), CpuHasVnni()}; }
+
+std::string TorchSuperPointUnavailable(bool int8, const TorchSupport& support) {
+  if (!support.built) return "this build has no libtorch (install libtorch-dev and rebuild)";
+  if (int8 && !support.vnni)
     return "the CPU lacks AVX512-VNNI and AVX-VNNI, so int8 would not beat float";
   return "";
+}
+
+std::string TorchSuperPointUnavailable(bool int8) {
+  return TorchSuperPointUnavailable(int8, TorchSupportHere());
 }
 
 #ifdef HGI_WITH_TORCH

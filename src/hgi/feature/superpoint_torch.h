@@ -23,9 +23,17 @@ inline constexpr const char* kTorchModelsEnvironmentVariable = "HGI_TORCH_MODELS
 
 /// Whether this build has the libtorch backend.
 bool TorchSuperPointBuilt();
-/// Why a torch engine cannot run here, "" when it can: no libtorch in this build, or for int8
-/// a CPU without VNNI (AVX512-VNNI or AVX-VNNI), the int8 dot products oneDNN's int8
-/// convolutions are fast with.
+/// What a torch engine needs, as found on this build and CPU.
+struct TorchSupport {
+  bool built = false;  ///< this build has libtorch
+  bool vnni = false;   ///< the CPU has AVX512-VNNI or AVX-VNNI
+};
+TorchSupport TorchSupportHere();
+/// Why a torch engine cannot run with `support`, "" when it can: no libtorch in the build, or
+/// for int8 a CPU without VNNI (AVX512-VNNI or AVX-VNNI), the int8 dot products oneDNN's int8
+/// convolutions are fast with (float needs only libtorch).
+std::string TorchSuperPointUnavailable(bool int8, const TorchSupport& support);
+/// The same on this build and CPU.
 std::string TorchSuperPointUnavailable(bool int8);
 
 /// A backend that cannot run on this build or machine (the caller falls back).

@@ -205,6 +205,19 @@ TEST(SuperPointTorch, WithoutTheTorchFilesTheEngineFallsBackToOpenCvDnn) {
   EXPECT_EQ(dnn.description.find("unavailable"), std::string::npos) << dnn.description;
 }
 
+TEST(SuperPointTorch, Int8NeedsVnniAndEveryTorchEngineNeedsLibtorch) {
+  // The rule the backend choice applies before it falls back to OpenCV dnn float, on every
+  // combination (this machine shows only one of them).
+  const TorchSupport no_vnni{true, false}, no_torch{false, true}, both{true, true};
+  EXPECT_NE(TorchSuperPointUnavailable(true, no_vnni).find("VNNI"), std::string::npos);
+  EXPECT_EQ(TorchSuperPointUnavailable(false, no_vnni), "");  // float needs no VNNI
+  for (const bool int8 : {false, true}) {
+    EXPECT_NE(TorchSuperPointUnavailable(int8, no_torch).find("libtorch"), std::string::npos);
+    EXPECT_EQ(TorchSuperPointUnavailable(int8, both), "");
+  }
+  EXPECT_EQ(TorchSuperPointUnavailable(true), TorchSuperPointUnavailable(true, TorchSupportHere()));
+}
+
 TEST(SuperPointTorch, ExportedFilesAreFoundThroughTheEnvironment) {
   HGI_REQUIRE_TORCH_MODEL(int8_pt, kSuperPointTorchInt8File, true);
   HgiFeatureSettings settings;  // engine auto: int8 when it can run
