@@ -7,9 +7,11 @@ the same file, and writes two TorchScript files:
 
   superpoint_v1_float.pt   the float network
   superpoint_v1_int8.pt    statically quantised (torch.ao.quantization, oneDNN engine):
-                           int8 weights per output channel, uint8 activations whose ranges come
-                           from calibration images; the first convolution and the heads' last
-                           1x1 convolutions stay float unless asked otherwise
+                           int8 weights per output channel, uint8 activations (8 bits, no
+                           reduced range) whose ranges come from calibration images, then
+                           quantisation-aware fine-tuning of the weights against the float
+                           network on the same images (--finetune-steps 0: post-training only);
+                           every layer int8 unless --float-layers says otherwise
 
 plus superpoint_v1_torch.json describing how they were made. Both take gray/255 as float
 [1,1,H,W] (H, W multiples of 8) and return (semi [1,65,H/8,W/8], desc [1,256,H/8,W/8]), the
@@ -27,6 +29,7 @@ import copy
 import hashlib
 import json
 import os
+import random
 import sys
 
 import cv2
@@ -48,6 +51,9 @@ ENGINE = "onednn"
 DEFAULT_FLOAT_LAYERS = []
 EQUALISE_EVERY = 3  # every third calibration image gives the equalisation ranges
 PERCENTILE_SAMPLES = 200_000  # values per tensor the percentile observer looks at
+# Quantisation-aware fine-tuning (finetune): measured in docs/BENCHMARKS.md, "int8 accuracy".
+FINETUNE = argparse.Namespace(steps=150, lr=1e-5, batch=4, crop=[96, 192], desc_weight=10.0,
+                              seed=0)
 
 
 class SuperPoint(nn.Module):
@@ -204,24 +210,113 @@ def qconfig_for(observer, percentile):
     return tq.QConfig(activation=act, weight=weights)
 
 
-def quantise(float_model, calibration, widths, float_layers, observer, percentile, alpha):
-    """FX graph mode post-training static quantisation (conv+relu fused, quantise/dequantise
-    nodes inserted around the layers kept float), after range equalisation."""
-    from torch.ao.quantization.quantize_fx import convert_fx, prepare_fx
+class CalibratingFakeQuantize(tq.FakeQuantize):
+    """FakeQuantize that, while fake quantisation is off, only feeds its observer: the
+    histogram observer's range search then runs once after calibration (settle), not at every
+    calibration image."""
+
+    def forward(self, X):
+        if self.fake_quant_enabled[0] == 0:
+            if self.observer_enabled[0] == 1:
+                self.activation_post_process(X.detach())
+            return X
+        return super().forward(X)
+
+    def settle(self):
+        scale, zero_point = self.calculate_qparams()
+        self.scale.resize_(scale.shape).copy_(scale)
+        self.zero_point.resize_(zero_point.shape).copy_(zero_point)
+
+
+def fake_quant_qconfig(observer, percentile):
+    """qconfig_for as fake quantisation: the same activation observer and weight scheme, the
+    weight range following the weights as they are fine-tuned."""
+    act = qconfig_for(observer, percentile).activation
+    weights = tq.FakeQuantize.with_args(
+        observer=tq.MovingAveragePerChannelMinMaxObserver, averaging_constant=1.0,
+        quant_min=-128, quant_max=127, dtype=torch.qint8, qscheme=torch.per_channel_symmetric,
+        ch_axis=0)
+    return tq.QConfig(activation=CalibratingFakeQuantize.with_args(
+        observer=act, quant_min=0, quant_max=255, dtype=torch.quint8), weight=weights)
+
+
+def random_crop(x, height, width, rng):
+    """A crop of at most height x width at a cell-aligned position."""
+    h, w = x.shape[2:]
+    ch, cw = min(height, h) // CELL * CELL, min(width, w) // CELL * CELL
+    y0 = rng.randrange((h - ch) // CELL + 1) * CELL
+    x0 = rng.randrange((w - cw) // CELL + 1) * CELL
+    return x[:, :, y0:y0 + ch, x0:x0 + cw]
+
+
+def finetune(model, teacher, images, widths, ft):
+    """Quantisation-aware fine-tuning by distillation: the fake-quantised network's weights
+    and biases follow the float network's outputs on random crops of the calibration images
+    (logit MSE of semi plus ft.desc_weight x (1 - cosine) of desc), so that they absorb the
+    rounding of the activations, which no range choice removes (docs/BENCHMARKS.md)."""
+    rng = random.Random(ft.seed)
+    torch.manual_seed(ft.seed)
+    grays = [read_gray(p) for p in images]
+    opt = torch.optim.Adam(model.parameters(), lr=ft.lr)
+    schedule = torch.optim.lr_scheduler.CosineAnnealingLR(opt, ft.steps)
+    for step in range(ft.steps):
+        loss_sum = 0.0
+        opt.zero_grad()
+        for _ in range(ft.batch):
+            x = random_crop(to_input(rng.choice(grays), rng.choice(widths)), ft.crop[0],
+                            ft.crop[1], rng)
+            with torch.no_grad():
+                semi_f, desc_f = teacher(x)
+            semi_q, desc_q = model(x)
+            loss = (torch.mean((semi_q - semi_f) ** 2) + ft.desc_weight *
+                    (1 - torch.nn.functional.cosine_similarity(desc_q, desc_f, dim=1).mean()))
+            (loss / ft.batch).backward()
+            loss_sum += float(loss)
+        opt.step()
+        schedule.step()
+        if step % 25 == 0 or step == ft.steps - 1:
+            print(f"fine-tuning step {step + 1}/{ft.steps}: loss {loss_sum / ft.batch:.4f}",
+                  flush=True)
+
+
+def quantise(float_model, calibration, widths, float_layers, observer, percentile, alpha, ft):
+    """FX graph mode static quantisation (conv+relu fused, quantise/dequantise nodes inserted
+    around the layers kept float), after range equalisation: post-training when ft.steps is 0,
+    else calibrated the same way and then fine-tuned (finetune)."""
+    from torch.ao.quantization.quantize_fx import convert_fx, prepare_fx, prepare_qat_fx
 
     torch.backends.quantized.engine = ENGINE
     model = copy.deepcopy(float_model).eval()
     if alpha > 0:
         equalise(model, [to_input(read_gray(p), widths[i % len(widths)])
                          for i, p in enumerate(calibration[::EQUALISE_EVERY])], alpha)
-    mapping = tq.QConfigMapping().set_global(qconfig_for(observer, percentile))
+    qconfig = fake_quant_qconfig(observer, percentile) if ft.steps else \
+        qconfig_for(observer, percentile)
+    mapping = tq.QConfigMapping().set_global(qconfig)
     for name in float_layers:
         mapping.set_module_name(name, None)
     example = (to_input(read_gray(calibration[0]), widths[0]),)
-    model = prepare_fx(model, mapping, example)
+    if ft.steps:
+        model = prepare_qat_fx(model.train(), mapping, example)
+        fake_quants = [m for m in model.modules() if isinstance(m, tq.FakeQuantize)]
+        for m in fake_quants:
+            m.disable_fake_quant()  # calibration sees float activations, as post-training
+    else:
+        model = prepare_fx(model, mapping, example)
     with torch.no_grad():
         for i, path in enumerate(calibration):
             model(to_input(read_gray(path), widths[i % len(widths)]))
+    if ft.steps:
+        for m in fake_quants:
+            if isinstance(m, CalibratingFakeQuantize):
+                m.settle()
+                m.disable_observer()  # activation ranges stay the calibrated ones
+            m.enable_fake_quant()
+        input_fq = model.activation_post_process_0  # the network input: gray/255 exactly
+        input_fq.scale.fill_(1.0 / 255.0)
+        input_fq.zero_point.fill_(0)
+        finetune(model, float_model, calibration + ft.images, widths, ft)
+        model.eval()
     quantised = convert_fx(model)
     # gray/255 is exactly representable with scale 1/255: no calibration error at the input.
     if hasattr(quantised, "conv1a_input_scale_0"):
@@ -256,6 +351,21 @@ def main():
     ap.add_argument("--equalise", type=float, default=0.5, metavar="ALPHA",
                     help="cross-layer range equalisation strength, 0 = off (default 0.5: "
                     "1.0 measured worse)")
+    ap.add_argument("--finetune-steps", type=int, default=FINETUNE.steps,
+                    help="quantisation-aware fine-tuning steps against the float network on "
+                    "the calibration images, 0 = post-training quantisation only "
+                    "(default %(default)s)")
+    ap.add_argument("--finetune-lr", type=float, default=FINETUNE.lr,
+                    help="Adam learning rate, cosine decay (default %(default)s)")
+    ap.add_argument("--finetune-batch", type=int, default=FINETUNE.batch,
+                    help="crops per step (default %(default)s)")
+    ap.add_argument("--finetune-crop", type=int, nargs=2, default=FINETUNE.crop,
+                    metavar=("H", "W"), help="crop size, working pixels (default %(default)s)")
+    ap.add_argument("--finetune-images", nargs="*", default=[],
+                    help="more images for the fine-tuning only (it always uses the "
+                    "calibration images)")
+    ap.add_argument("--finetune-desc-weight", type=float, default=FINETUNE.desc_weight,
+                    help="weight of the descriptor term (default %(default)s)")
     ap.add_argument("--check-image", help="image for the float check against OpenCV dnn "
                     "(default: the first calibration image)")
     args = ap.parse_args()
@@ -275,8 +385,12 @@ def main():
     float_path = os.path.join(args.out, "superpoint_v1_float.pt")
     torch.jit.script(model).save(float_path)
 
+    ft = argparse.Namespace(steps=args.finetune_steps, lr=args.finetune_lr,
+                            batch=args.finetune_batch, crop=args.finetune_crop,
+                            desc_weight=args.finetune_desc_weight, seed=FINETUNE.seed,
+                            images=[os.path.abspath(p) for p in args.finetune_images])
     qmodel = quantise(model, args.calibration, args.widths, args.float_layers, args.observer,
-                      args.percentile, args.equalise)
+                      args.percentile, args.equalise, ft)
     int8_path = os.path.join(args.out, "superpoint_v1_int8.pt")
     scripted = torch.jit.script(qmodel)
     with torch.no_grad():
@@ -290,6 +404,7 @@ def main():
         "percentile": args.percentile if args.observer == "percentile" else None,
         "float_layers": args.float_layers,
         "equalise_alpha": args.equalise,
+        "finetune": vars(ft),
         "weights": "int8 per output channel, symmetric",
         "calibration_images": [os.path.abspath(p) for p in args.calibration],
         "calibration_widths": args.widths,
