@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# Writes the float and int8 SuperPoint TorchScript files used by the libtorch engines (and the
-# resized saliency models, tools/make_saliency_models.sh), with the
-# calibration set of docs/BENCHMARKS.md: training renders (seeds 1001 and 1002, never the seed-1
-# evaluation renders) and real EuRoC / churchill frames that no accuracy figure uses.
+# Writes the float and int8 (calibrated, then fine-tuned against float) SuperPoint TorchScript
+# files used by the libtorch engines (and the resized saliency models,
+# tools/make_saliency_models.sh), with the calibration set of docs/BENCHMARKS.md: training
+# renders (seeds 1001 and 1002, never the seed-1 evaluation renders) and real EuRoC /
+# churchill frames that no accuracy figure uses.
 #   bash tools/make_superpoint_torch.sh [OUT_DIR]      (default build/models)
 # Needs a build (build/src/hgi_slam), ../shared/data and ../shared/models (or HGI_DATA and
 # HGI_MODELS), and HGI_TORCH_TOOLS=1 bash scripts/install_deps.sh.
