@@ -117,6 +117,37 @@ void WriteLoops(const std::string& path, const std::vector<slam::LoopRecord>& lo
   }
 }
 
+// Every candidate that reached verification, with its statistics and outcome; with per-frame
+// ground truth also the true distance of the pair (the input to choose verification
+// thresholds offline).
+void WriteLoopCandidates(const std::string& path,
+                         const std::vector<slam::LoopCandidateRecord>& records,
+                         io::FrameSource& source) {
+  std::ofstream out(path);
+  if (!out) throw InputError(path, "cannot write");
+  const auto& gt = source.groundTruth();
+  const bool with_gt = !gt.empty() && source.groundTruthFrames().size() == source.size() &&
+                       gt.poses.size() == source.size();
+  out << "query_keyframe,matched_keyframe,query_frame,matched_frame,score,source,bow_matches,"
+         "failed_optimisations,sim3_inliers,projected_matches,correction_moved,keyframe_path,"
+         "scale,rotation_deg,covisible_verified,covisible_matches,outcome,ground_truth_distance_m\n";
+  for (const auto& r : records) {
+    out << r.query_keyframe << ',' << r.matched_keyframe << ',' << r.query_frame << ','
+        << r.matched_frame << ',' << r.score << ',' << r.source << ',' << r.bow_matches << ','
+        << r.failed_optimisations << ',' << r.sim3_inliers << ',' << r.projected_matches << ','
+        << r.correction_m << ',' << r.travel << ',' << r.scale << ',' << r.rotation_deg << ','
+        << r.covisible_verified << ',';
+    for (std::size_t i = 0; i < r.covisible_matches.size(); ++i)
+      out << (i ? ";" : "") << r.covisible_matches[i];
+    out << ',' << r.outcome << ',';
+    if (with_gt && r.query_frame < gt.poses.size() && r.matched_frame < gt.poses.size())
+      out << (gt.poses[r.query_frame].pose.translation() -
+              gt.poses[r.matched_frame].pose.translation())
+                 .norm();
+    out << '\n';
+  }
+}
+
 // Every HGI frame's result and where each accepted match went: the inputs to tell why a
 // revisit was missed (no HGI match, no keyframe near the match, or rejected by verification).
 void WriteHgiDiagnostics(const std::string& frames_path, const std::string& matches_path,
@@ -283,8 +314,10 @@ std::optional<AteReport> WriteRunOutputs(const std::string& dir, const slam::Sys
     timing["loop_essential_graph_cpu"] = ToJson(closing->essentialGraphTiming().summary());
     timing["loop_global_ba_wall"] = ToJson(closing->globalBATiming().summary());
     WriteLoops(file("loops.csv"), loops, distances);
+    WriteLoopCandidates(file("loop_candidates.csv"), closing->candidateRecords(), source);
   } else {
     fs::remove(file("loops.csv"), ec);  // an earlier run's loops must not pass for this run's
+    fs::remove(file("loop_candidates.csv"), ec);
   }
   if (const slam::HgiLoopThread* hgi = system.hgiThread()) {
     const slam::HgiThreadReport r = hgi->report();
@@ -328,6 +361,7 @@ std::optional<AteReport> WriteRunOutputs(const std::string& dir, const slam::Sys
                   {"rejected_few_sim3_inliers", c.few_inliers},
                   {"rejected_few_projected_matches", c.few_projected},
                   {"rejected_implausible_correction", c.implausible},
+                  {"rejected_not_in_covisibles", c.not_in_covisibles},
                   {"global_ba_finished", closing->globalBAsFinished()},
                   {"global_ba_interrupted", closing->globalBAsInterrupted()}};
     if (judged == static_cast<int>(loops.size())) {

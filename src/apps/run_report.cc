@@ -144,7 +144,7 @@ void WriteRunReport(const std::string& dir, const RunSummary& summary,
   page.AddPreformatted(summary.command_line.empty() ? "(not recorded)" : summary.command_line);
 
   page.AddHeading("Files");
-  for (const char* name : {"summary.json", "timing.json", "tracking.csv", "loops.csv",
+  for (const char* name : {"summary.json", "timing.json", "tracking.csv", "loops.csv", "loop_candidates.csv",
                            "trajectory.txt", "keyframes.txt", "trajectory_kitti.txt",
                            "ground_truth_kitti.txt", "trajectory_top_view.png"})
     if (fs::exists(fs::path(dir) / name)) page.AddLink(name, name);

@@ -22,6 +22,11 @@ LoopClosingSettings LoopClosingSettings::FromSettings(const io::Settings& s) {
   o.min_projected_matches = s.getInt("LoopClosing.minProjectedMatches", o.min_projected_matches);
   o.max_correction_per_travel =
       s.getDouble("LoopClosing.maxCorrectionPerTravel", o.max_correction_per_travel);
+  o.covisible.keyframes = static_cast<std::size_t>(
+      s.getInt("LoopClosing.covisibleKeyFrames", static_cast<int>(o.covisible.keyframes)));
+  o.covisible.min_matches = s.getInt("LoopClosing.covisibleMinMatches", o.covisible.min_matches);
+  o.covisible.min_keyframes =
+      s.getInt("LoopClosing.covisibleMinKeyFrames", o.covisible.min_keyframes);
   o.essential_min_weight = s.getInt("LoopClosing.essentialMinWeight", o.essential_min_weight);
   o.essential_iterations = s.getInt("LoopClosing.essentialIterations", o.essential_iterations);
   const std::string library = s.getString("LoopClosing.essentialSolver", "eigen");

@@ -29,6 +29,20 @@ struct Sim3RansacSettings {
   double chi2 = 9.210;          ///< inlier bound (2 dof, 99%) times the level's sigma^2
 };
 
+/// ORB-SLAM3's verification of a loop with the query's covisible keyframes
+/// (LoopClosing::DetectCommonRegionsFromBoW with DetectCommonRegionsFromLastKF).
+struct CovisibleVerificationSettings {
+  std::size_t keyframes = 10;  ///< GetBestCovisibilityKeyFrames(nNumCovisibles = 10)
+  /// A covisible keyframe verifies the loop with this many projected matches
+  /// (DetectCommonRegionsFromLastKF: nProjMatches = 30).
+  int min_matches = 30;
+  /// The loop needs this many verifying keyframes (ORB-SLAM3: nNumKFs >= 3, counted over the
+  /// query's covisibles and, when fewer, the next keyframes). 0 turns the check off.
+  int min_keyframes = 3;
+  float radius = 3.0f;         ///< FindMatchesByProjection: SearchByProjection(..., 3, 1.5)
+  float hamming_ratio = 1.5f;  ///< the same call: best distance <= TH_LOW * 1.5
+};
+
 struct LoopClosingSettings {
   OrbLoopSourceSettings orb;
   Sim3RansacSettings ransac;
@@ -47,6 +61,7 @@ struct LoopClosingSettings {
   /// path; a place that only looks the same, as the renders' repeated facades, is far off).
   /// 0 turns the check off.
   double max_correction_per_travel = 0.3;
+  CovisibleVerificationSettings covisible;
   // Correction (CorrectLoop, SearchAndFuse, OptimizeEssentialGraph).
   float fuse_radius = 4.0f;          ///< matcher.Fuse(pKF, cvScw, mvpLoopMapPoints, 4, ...)
   float fuse_nn_ratio = 0.8f;        ///< ORBmatcher matcher(0.8)

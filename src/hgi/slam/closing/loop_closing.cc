@@ -1,12 +1,14 @@
 #include "hgi/slam/closing/loop_closing.h"
 
 #include <chrono>
+#include <cmath>
 #include <mutex>
 #include <set>
 #include <unordered_set>
 
 #include <spdlog/spdlog.h>
 
+#include "hgi/slam/closing/covisible_verification.h"
 #include "hgi/slam/closing/essential_graph.h"
 #include "hgi/slam/closing/loop_global_ba.h"
 #include "hgi/slam/closing/sim3_optimizer.h"
@@ -133,6 +135,11 @@ void LoopClosing::finishReset() {
   last_loop_keyframe_ = 0;
 }
 
+std::vector<LoopCandidateRecord> LoopClosing::candidateRecords() const {
+  std::lock_guard lock(records_mutex_);
+  return candidate_records_;
+}
+
 std::vector<LoopRecord> LoopClosing::loops() const {
   std::lock_guard lock(records_mutex_);
   return loops_;
@@ -184,28 +191,39 @@ LoopVerification LoopClosing::verify(const std::shared_ptr<KeyFrame>& keyframe,
     PointMatches matches;
     std::vector<std::size_t> slots;
     std::unique_ptr<Sim3Ransac> ransac;
-    int bow_matches = 0;
-    std::string source;
+    std::size_t record = 0;  ///< index into `records`
   };
   std::vector<Trial> trials;
+  std::vector<LoopCandidateRecord> records;
   LoopVerificationCounts counts;
   for (const auto& c : candidates) {
     if (!c.keyframe || c.keyframe->isBad()) continue;
     c.keyframe->setNotErase();
     Trial t;
     t.kf = c.keyframe;
-    t.source = c.source;
     t.matches = SearchKeyFrames(*keyframe, *c.keyframe, place_.triangulationGroups(*keyframe, *c.keyframe),
                                 settings_.bow_nn_ratio, true, matcher_);
-    for (const auto& p : t.matches) t.bow_matches += p != nullptr;
+    LoopCandidateRecord r;
+    r.query_keyframe = keyframe->id;
+    r.query_frame = keyframe->frame_id;
+    r.matched_keyframe = c.keyframe->id;
+    r.matched_frame = c.keyframe->frame_id;
+    r.score = c.score;
+    r.source = c.source;
+    for (const auto& p : t.matches) r.bow_matches += p != nullptr;
     spdlog::debug("loop candidate for keyframe {} (frame {}): keyframe {} (frame {}), score {:.4f}, "
                   "{} BoW matches",
                   keyframe->id, keyframe->frame_id, c.keyframe->id, c.keyframe->frame_id, c.score,
-                  t.bow_matches);
-    if (t.bow_matches < settings_.min_bow_matches) {
+                  r.bow_matches);
+    if (r.bow_matches < settings_.min_bow_matches) {
       ++counts.few_bow_matches;
+      r.outcome = "few_bow_matches";
+      records.push_back(std::move(r));
       continue;
     }
+    r.outcome = "not_tried";
+    t.record = records.size();
+    records.push_back(std::move(r));
     const auto corr = Correspondences(*keyframe, *c.keyframe, t.matches, settings_.ransac.chi2, &t.slots);
     t.ransac = std::make_unique<Sim3Ransac>(corr, ProjectionOf(*keyframe), ProjectionOf(*c.keyframe),
                                             settings_.ransac,
@@ -219,17 +237,20 @@ LoopVerification LoopClosing::verify(const std::shared_ptr<KeyFrame>& keyframe,
   optimization.chi2 = settings_.sim3_optimization_chi2;
   optimization.iterations = settings_.sim3_optimization_iterations;
   optimization.refine_iterations = settings_.sim3_refine_iterations;
+  const auto close = [&](std::size_t k) {
+    open[k] = false;
+    --remaining;
+    ++counts.ransac_failed;
+    records[trials[k].record].outcome = "ransac_failed";
+  };
+  LoopCandidateRecord* verified_record = nullptr;
   while (remaining > 0 && !out.matched) {
     for (std::size_t k = 0; k < trials.size() && !out.matched; ++k) {
       if (!open[k]) continue;
       Trial& t = trials[k];
       const auto S12 = t.ransac->iterate(settings_.ransac.iterations_per_call);
       if (!S12) {
-        if (t.ransac->exhausted()) {
-          open[k] = false;
-          --remaining;
-          ++counts.ransac_failed;
-        }
+        if (t.ransac->exhausted()) close(k);
         continue;
       }
       // The RANSAC inliers, then more matches guided by the similarity.
@@ -246,11 +267,14 @@ LoopVerification LoopClosing::verify(const std::shared_ptr<KeyFrame>& keyframe,
                                  optimization);
       if (n < settings_.min_sim3_inliers) {
         // This hypothesis failed; the candidate's RANSAC may still find another.
+        ++counts.few_inliers;
+        ++records[t.record].failed_optimisations;
         if (t.ransac->exhausted()) {
+          // Counted once, as few inliers (ransac_failed counts exhausted searches without any).
           open[k] = false;
           --remaining;
+          records[t.record].outcome = "few_inliers";
         }
-        ++counts.few_inliers;
         continue;
       }
       PointMatches verified(t.matches.size());
@@ -259,21 +283,26 @@ LoopVerification LoopClosing::verify(const std::shared_ptr<KeyFrame>& keyframe,
       out.matched = t.kf;
       out.S_cw = S * geometry::Sim3(t.kf->pose());
       out.current_matches = std::move(verified);
-      out.record.bow_matches = t.bow_matches;
+      verified_record = &records[t.record];
+      out.record.bow_matches = verified_record->bow_matches;
       out.record.sim3_inliers = n;
-      out.record.source = t.source;
+      out.record.source = verified_record->source;
     }
   }
   const auto release = [&](const std::shared_ptr<KeyFrame>& keep) {
     for (const auto& c : candidates)
       if (c.keyframe && c.keyframe != keep) c.keyframe->setErase(map_);
   };
-  if (!out.matched) {
-    release(nullptr);
+  const auto publish = [&] {
     std::lock_guard lock(records_mutex_);
     counts_.few_bow_matches += counts.few_bow_matches;
     counts_.ransac_failed += counts.ransac_failed;
     counts_.few_inliers += counts.few_inliers;
+    for (auto& r : records) candidate_records_.push_back(std::move(r));
+  };
+  if (!out.matched) {
+    release(nullptr);
+    publish();
     return out;
   }
   // The map points of the matched keyframe's neighbourhood, projected with the similarity.
@@ -291,28 +320,44 @@ LoopVerification LoopClosing::verify(const std::shared_ptr<KeyFrame>& keyframe,
   int total = 0;
   for (const auto& p : out.current_matches) total += p != nullptr;
   out.record.projected_matches = total;
-  out.accepted = total >= settings_.min_projected_matches;
-  out.record.correction_m =
-      (ToSE3(out.S_cw).inverse().translation() - keyframe->cameraCenter()).norm();
+  const bool enough_matches = total >= settings_.min_projected_matches;
+  const geometry::SE3 corrected = ToSE3(out.S_cw);
+  out.record.correction_m = (corrected.inverse().translation() - keyframe->cameraCenter()).norm();
   out.record.travel = keyFramePath(out.matched->id, keyframe->id);
   const bool implausible =
       settings_.max_correction_per_travel > 0 &&
       out.record.correction_m > settings_.max_correction_per_travel * out.record.travel;
+  // Computed for every verified similarity, so the statistics cover the rejected ones too.
+  const CovisibleVerification covisible =
+      VerifyInCovisibles(*keyframe, out.S_cw, out.loop_points, settings_.covisible, matcher_);
+  LoopCandidateRecord& r = *verified_record;
+  r.sim3_inliers = out.record.sim3_inliers;
+  r.projected_matches = total;
+  r.correction_m = out.record.correction_m;
+  r.travel = out.record.travel;
+  r.scale = out.S_cw.scale();
+  r.rotation_deg = (corrected * keyframe->inversePose()).rotationAngle() * 180.0 / M_PI;
+  r.covisible_matches = covisible.matches;
+  r.covisible_verified = covisible.verified;
+  r.outcome = !enough_matches ? "few_projected"
+              : implausible   ? "implausible"
+              : !covisible.passed ? "not_in_covisibles"
+                                  : "accepted";
   spdlog::debug("loop verified for keyframe {} with {}: {} projected matches, correction {:.2f} "
-                "over a path of {:.2f}{}",
+                "over a path of {:.2f}, {} of {} covisible keyframes verify: {}",
                 keyframe->id, out.matched->id, total, out.record.correction_m, out.record.travel,
-                implausible ? ": implausible" : "");
-  const bool enough_matches = out.accepted;
-  out.accepted = out.accepted && !implausible;
+                covisible.verified, covisible.matches.size(), r.outcome);
+  out.accepted = enough_matches && !implausible && covisible.passed;
   release(out.accepted ? out.matched : nullptr);
   if (!out.accepted) out.matched->setErase(map_);
-  std::lock_guard lock(records_mutex_);
-  counts_.few_bow_matches += counts.few_bow_matches;
-  counts_.ransac_failed += counts.ransac_failed;
-  counts_.few_inliers += counts.few_inliers;
-  counts_.few_projected += !enough_matches;
-  counts_.implausible += enough_matches && implausible;
-  counts_.accepted += out.accepted;
+  {
+    std::lock_guard lock(records_mutex_);
+    counts_.few_projected += !enough_matches;
+    counts_.implausible += enough_matches && implausible;
+    counts_.not_in_covisibles += enough_matches && !implausible && !covisible.passed;
+    counts_.accepted += out.accepted;
+  }
+  publish();
   return out;
 }
 

@@ -51,11 +51,33 @@ struct LoopRecord {
   std::size_t essential_nodes = 0, essential_edges = 0;
 };
 
+/// One candidate that reached verification and what became of it (the run's
+/// loop_candidates.csv: the statistics to choose verification thresholds offline).
+struct LoopCandidateRecord {
+  std::uint64_t query_keyframe = 0, matched_keyframe = 0;
+  std::uint64_t query_frame = 0, matched_frame = 0;
+  double score = 0;
+  std::string source;
+  int bow_matches = 0;
+  int failed_optimisations = 0;  ///< RANSAC hypotheses with too few inliers after OptimizeSim3
+  // From here on only for the candidate whose similarity was verified (-1 / 0 otherwise).
+  int sim3_inliers = -1;
+  int projected_matches = -1;
+  double correction_m = 0, travel = 0, scale = 0;
+  double rotation_deg = 0;               ///< rotation the correction applies to the query
+  std::vector<int> covisible_matches;    ///< per covisible keyframe of the query
+  int covisible_verified = 0;
+  /// few_bow_matches, ransac_failed, not_tried (another candidate verified first),
+  /// few_projected, implausible, not_in_covisibles or accepted.
+  std::string outcome;
+};
+
 /// Why candidates were rejected (counts over the run).
 struct LoopVerificationCounts {
   int queries = 0, with_candidates = 0, candidates = 0;
   int few_bow_matches = 0, ransac_failed = 0, few_inliers = 0, few_projected = 0, accepted = 0;
   int implausible = 0;  ///< correction too large for the path travelled
+  int not_in_covisibles = 0;  ///< too few of the query's covisible keyframes see the loop
 };
 
 /// What verifying one keyframe's candidates found.
@@ -102,6 +124,7 @@ class LoopClosing {
 
   std::string sourceName() const { return source_->name(); }
   std::vector<LoopRecord> loops() const;
+  std::vector<LoopCandidateRecord> candidateRecords() const;
   LoopVerificationCounts counts() const;
   int globalBAsFinished() const { return gba_finished_; }
   int globalBAsInterrupted() const { return gba_interrupted_; }
@@ -151,6 +174,7 @@ class LoopClosing {
 
   mutable std::mutex records_mutex_;
   std::vector<LoopRecord> loops_;
+  std::vector<LoopCandidateRecord> candidate_records_;
   LoopVerificationCounts counts_;
   TimingStats detection_timing_, verification_timing_, correction_timing_, essential_timing_,
       gba_timing_;

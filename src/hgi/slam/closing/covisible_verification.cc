@@ -1,0 +1,30 @@
+#include "hgi/slam/closing/covisible_verification.h"
+
+#include <cmath>
+
+#include "hgi/slam/closing/loop_matching.h"
+#include "hgi/slam/data/keyframe.h"
+
+namespace hgi::slam {
+
+CovisibleVerification VerifyInCovisibles(const KeyFrame& query, const geometry::Sim3& S_qw,
+                                         const std::vector<std::shared_ptr<MapPoint>>& loop_points,
+                                         const CovisibleVerificationSettings& settings,
+                                         const MatcherSettings& matcher) {
+  CovisibleVerification out;
+  MatcherSettings loose = matcher;
+  loose.th_low = static_cast<int>(std::lround(matcher.th_low * settings.hamming_ratio));
+  const geometry::SE3 T_wq = query.inversePose();
+  for (const auto& kf : query.bestCovisibles(settings.keyframes)) {
+    if (!kf || kf->isBad()) continue;
+    const geometry::Sim3 S_jw = geometry::Sim3(kf->pose() * T_wq) * S_qw;
+    PointMatches matches(kf->keypoints.size());
+    const int n = SearchByProjectionSim3(*kf, S_jw, loop_points, &matches, settings.radius, loose);
+    out.matches.push_back(n);
+    out.verified += n >= settings.min_matches;
+  }
+  out.passed = settings.min_keyframes <= 0 || out.verified >= settings.min_keyframes;
+  return out;
+}
+
+}  // namespace hgi::slam
