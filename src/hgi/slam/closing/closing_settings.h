@@ -55,7 +55,11 @@ struct LoopClosingSettings {
   int sim3_refine_iterations = 10;
   int min_sim3_inliers = 20;        ///< nInliers >= 20 after OptimizeSim3
   float projection_radius = 10.0f;  ///< SearchByProjection(mpCurrentKF, mScw, ..., 10)
-  int min_projected_matches = 40;   ///< nTotalMatches >= 40 accepts the loop
+  /// The loop is accepted with this many matches once the loop's points are projected.
+  /// ORB-SLAM2 takes 40 (nTotalMatches >= 40); ORB-SLAM3 80 (DetectCommonRegionsFromBoW:
+  /// nProjOptMatches = 80, counted within 5 px where we count within 10, so ours is no
+  /// stricter). ORB-SLAM3's: on the training render k00s2002 every true loop had 122 or more.
+  int min_projected_matches = 80;
   /// Ours, not ORB-SLAM2's: the correction may move the query keyframe by at most this
   /// fraction of the path the keyframes travelled since the matched one (drift grows with the
   /// path; a place that only looks the same, as the renders' repeated facades, is far off).

@@ -125,6 +125,20 @@ TEST(LoopClosing, ClosesARenderedLoopEndToEnd) {
     EXPECT_LT(d, 10.0) << "a false loop";
     EXPECT_GE(l.projected_matches, 40);
   }
+  // Every accepted loop passed the check in the query's covisible keyframes (ORB-SLAM3's).
+  const CovisibleVerificationSettings covisible;
+  int accepted = 0;
+  for (const auto& c : r.system->loopClosing()->candidateRecords()) {
+    if (c.outcome != "accepted") continue;
+    ++accepted;
+    std::printf("accepted candidate: frame %llu with frame %llu, %d of %zu covisible keyframes "
+                "verify\n",
+                static_cast<unsigned long long>(c.query_frame),
+                static_cast<unsigned long long>(c.matched_frame), c.covisible_verified,
+                c.covisible_matches.size());
+    EXPECT_GE(c.covisible_verified, covisible.min_keyframes);
+  }
+  EXPECT_EQ(accepted, static_cast<int>(loops.size()));
   EXPECT_GE(r.system->loopClosing()->globalBAsFinished(), 1);
   // Without loop closing this run ends at 0.3% (measured: 0.32% over 320 frames).
   EXPECT_LT(r.ate, 0.002 * r.length);
