@@ -29,7 +29,7 @@ def main():
     rows = [r for d in a.runs for r in load(d)]
     verified = [r for r in rows if int(r["projected_matches"]) >= 0]
     print(f"{len(rows)} candidates, {len(verified)} with a verified similarity")
-    print("| run | query frame | matched frame | GT m | | inliers | projected | corr/path | scale | rot deg | covisible matches (best first) | outcome |")
+    print("| run | query frame | matched frame | GT m | | inliers | projected | corr/path | scale | rot deg | covisible matches (by covisibility weight) | outcome |")
     print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     for r in verified:
         d = float(r["ground_truth_distance_m"]) if r["ground_truth_distance_m"] else float("nan")

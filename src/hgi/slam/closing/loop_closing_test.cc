@@ -123,7 +123,7 @@ TEST(LoopClosing, ClosesARenderedLoopEndToEnd) {
                 static_cast<unsigned long long>(l.matched_frame), d, l.sim3_inliers,
                 l.projected_matches);
     EXPECT_LT(d, 10.0) << "a false loop";
-    EXPECT_GE(l.projected_matches, 40);
+    EXPECT_GE(l.projected_matches, LoopClosingSettings{}.min_projected_matches);
   }
   // Every accepted loop passed the check in the query's covisible keyframes (ORB-SLAM3's).
   const CovisibleVerificationSettings covisible;
