@@ -36,11 +36,20 @@ def main():
         path = float(r["keyframe_path"])
         ratio = float(r["correction_moved"]) / path if path > 0 else float("inf")
         r["_false"] = d > a.false_m
+        r["_ratio"] = ratio
         r["_gated"] = int(r["projected_matches"]) >= a.min_projected and (a.max_correction <= 0 or ratio <= a.max_correction)
         r["_cov"] = [int(x) for x in r["covisible_matches"].split(";") if x]
         print(f"| {r['run']} | {r['query_frame']} | {r['matched_frame']} | {d:.1f} | {'FALSE' if r['_false'] else 'true'} | "
               f"{r['sim3_inliers']} | {r['projected_matches']} | {ratio:.3f} | {float(r['scale']):.3f} | "
               f"{float(r['rotation_deg']):.2f} | {' '.join(map(str, r['_cov']))} | {r['outcome']} |")
+    print("\nprojected-match acceptance (LoopClosing.minProjectedMatches) with the correction-size check: true kept / false kept")
+    print("| min projected | " + " | ".join(str(t) for t in range(40, 130, 10)) + " |")
+    print("| --- |" + " --- |" * 9)
+    cells = []
+    for t in range(40, 130, 10):
+        kept = [r for r in verified if int(r["projected_matches"]) >= t and r["_ratio"] <= (a.max_correction if a.max_correction > 0 else float("inf"))]
+        cells.append(f"{sum(not r['_false'] for r in kept)}/{sum(r['_false'] for r in kept)}")
+    print("| | " + " | ".join(cells) + " |")
     gated = [r for r in verified if r["_gated"]]
     n_true = sum(not r["_false"] for r in gated)
     n_false = sum(r["_false"] for r in gated)
