@@ -22,8 +22,11 @@ LoopClosingSettings LoopClosingSettings::FromSettings(const io::Settings& s) {
   o.min_projected_matches = s.getInt("LoopClosing.minProjectedMatches", o.min_projected_matches);
   o.max_correction_per_travel =
       s.getDouble("LoopClosing.maxCorrectionPerTravel", o.max_correction_per_travel);
-  o.covisible.keyframes = static_cast<std::size_t>(
-      s.getInt("LoopClosing.covisibleKeyFrames", static_cast<int>(o.covisible.keyframes)));
+  const int covisibles =
+      s.getInt("LoopClosing.covisibleKeyFrames", static_cast<int>(o.covisible.keyframes));
+  if (covisibles < 0)
+    throw InputError(s.path(), "LoopClosing.covisibleKeyFrames must not be negative");
+  o.covisible.keyframes = static_cast<std::size_t>(covisibles);
   o.covisible.min_matches = s.getInt("LoopClosing.covisibleMinMatches", o.covisible.min_matches);
   o.covisible.min_keyframes =
       s.getInt("LoopClosing.covisibleMinKeyFrames", o.covisible.min_keyframes);
