@@ -53,6 +53,7 @@ TEST(SlamSettings, SearchWindowsGrowWithTheEnlargement) {
   EXPECT_FLOAT_EQ(t.mapping.fusion_radius, 1.5f * s.mapping.fusion_radius);
   EXPECT_FLOAT_EQ(t.loop_closing.projection_radius, 1.5f * s.loop_closing.projection_radius);
   EXPECT_FLOAT_EQ(t.loop_closing.fuse_radius, 1.5f * s.loop_closing.fuse_radius);
+  EXPECT_FLOAT_EQ(t.loop_closing.covisible.radius, 1.5f * s.loop_closing.covisible.radius);
   // Thresholds that are not windows stay.
   EXPECT_EQ(t.loop_closing.min_projected_matches, s.loop_closing.min_projected_matches);
   EXPECT_FLOAT_EQ(t.mapping.triangulation_chi2, s.mapping.triangulation_chi2);
