@@ -11,6 +11,10 @@ hgi run: the HGI frames near the query with their accepted matches (ground-truth
 match, so a true revisit shows), whether a stored HGI frame lies near the matched frame, and
 which keyframe queries took those matches up (mapped keyframe, candidates handed on). Then every
 true HGI match (ground truth under 10 m, more than --min-gap frames back) grouped by revisit.
+Last, per run: the ground-truth revisits (frames within 10 m of a frame more than --min-gap
+back) with how many of their frames, and of the frames they revisit, were tracked (a revisit of
+an unmapped place cannot be closed), and the relocalisations farther than 10 m by ground truth
+from every earlier keyframe (wrong places) (tracking.csv).
 """
 import argparse
 import csv
@@ -37,6 +41,57 @@ def dist(gt, a, b):
 
 def near(items, key, frame, window):
     return [r for r in items if abs(int(r[key]) - frame) <= window]
+
+
+def tracking(run):
+    """frame -> (tracked, keyframe, relocalised) from the run's tracking.csv."""
+    return {int(r["frame"]): (r["state"] == "OK", r["keyframe"] == "1", r["relocalized"] == "1")
+            for r in rows(os.path.join(run, "tracking.csv"))}
+
+
+def gt_revisits(gt, min_gap, step=3):
+    """Runs of frames within FALSE_LOOP_M of a frame more than min_gap back: [first, last,
+    revisited frames]; earlier frames sampled every `step` frames (speed)."""
+    groups = []
+    for q in range(len(gt)):
+        old = [(math.dist(gt[i], gt[q]), i) for i in range(0, q - min_gap, step)]
+        if not old or min(old)[0] >= FALSE_LOOP_M:
+            continue
+        m = min(old)[1]
+        if groups and q - groups[-1][1] <= 5:
+            groups[-1][1] = q
+            groups[-1][2].append(m)
+        else:
+            groups.append([q, q, [m]])
+    return groups
+
+
+def describe_tracking(name, run, gt, revisits):
+    t = tracking(run)
+    if not t:
+        return ["%s run: no tracking.csv" % name]
+    ok = lambda f: t.get(f, (False,))[0]
+    lines = ["%s run: %d of %d frames tracked" % (name, sum(1 for f in t if ok(f)), len(t))]
+    for first, last, old in revisits:
+        lines.append("  ground-truth revisit %d-%d -> %d-%d: %d of %d frames tracked, %d of %d "
+                     "nearest earlier frames tracked" % (
+                         first, last, old[0], old[-1], sum(1 for f in range(first, last + 1)
+                                                           if ok(f)),
+                         last - first + 1, sum(1 for m in old if ok(m)), len(old)))
+    keyframes, wrong, relocs = [], [], 0
+    for f in sorted(t):
+        if t[f][2]:
+            relocs += 1
+            d, k = min((math.dist(gt[k], gt[f]), k) for k in keyframes) if keyframes else (
+                float("inf"), -1)
+            if d > FALSE_LOOP_M:
+                wrong.append("%d (%.0f m from keyframe frame %d)" % (f, d, k))
+        if t[f][1]:
+            keyframes.append(f)
+    lines.append("  %d relocalisations, %d more than %.0f m from every earlier keyframe%s" % (
+        relocs, len(wrong), FALSE_LOOP_M, (": " + ", ".join(wrong[:8]) +
+                                           (", ..." if len(wrong) > 8 else "")) if wrong else ""))
+    return lines
 
 
 def describe_hgi(frame, gt, hgi_frames, matches, window, min_gap):
@@ -132,6 +187,11 @@ def main(argv):
                   g[0], g[-1], len(g), len([h for h in hs if h]), len(mapped), cands,
                   "; ".join(fmt(l) for l in closed) or "none (rejected by verification or "
                   "never handed on)"))
+    print()
+    revisits = gt_revisits(gt, a.min_gap)
+    for name, run in (("orb", a.orb), ("hgi", a.hgi)):
+        for line in describe_tracking(name, run, gt, revisits):
+            print(line)
     return 0
 
 
