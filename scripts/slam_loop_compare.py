@@ -14,7 +14,8 @@ true HGI match (ground truth under 10 m, more than --min-gap frames back) groupe
 Last, per run: the ground-truth revisits (frames within 10 m of a frame more than --min-gap
 back) with how many of their frames, and of the frames they revisit, were tracked (a revisit of
 an unmapped place cannot be closed), and the relocalisations farther than 10 m by ground truth
-from every earlier keyframe (wrong places) (tracking.csv).
+from every earlier keyframe (the map held no keyframe of that place: a likely wrong place)
+(tracking.csv).
 """
 import argparse
 import csv
