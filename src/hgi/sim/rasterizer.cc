@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "hgi/sim/world.h"
 
@@ -13,6 +14,9 @@ constexpr double kMinArea = 1e-9;  // screen area below which a triangle is drop
 constexpr float kGroundLayerStride = 8388608.f;  // 2^23
 // Triangles beyond the world's (vehicles) get ids after every world id.
 constexpr int kExtraIdBase = 1 << 22;
+// Ground of another road level is painted this many layers before the lowest layer, under
+// every ribbon of the camera's own level.
+constexpr int kOtherLevelLayers = 2;
 
 Eigen::Vector3f Lerp(const Eigen::Vector3f& a, const Eigen::Vector3f& b, float t) {
   return a + t * (b - a);
@@ -67,7 +71,14 @@ void Rasterizer::gather(const Triangle& t, int id, const TextureBank& bank,
   c.shade = t.shade;
   if (t.ground_layer >= 0) {
     // Paint order: layer first, then a fixed id, so the same ribbon wins in every frame.
-    c.key = static_cast<float>(t.ground_layer) * kGroundLayerStride + static_cast<float>(id);
+    // Ground of another level than the camera's road is painted first: seen from an upper
+    // road, the street below must not cover it.
+    int layer = t.ground_layer;
+    if (t.stacked) {
+      const float y = (t.p[0].y() + t.p[1].y() + t.p[2].y()) / 3.f;
+      if (std::abs(y - own_road_y_) > level_tolerance_) layer -= kOtherLevelLayers;
+    }
+    c.key = static_cast<float>(layer) * kGroundLayerStride + static_cast<float>(id);
     ground_.push_back(c);
   } else {
     c.key = std::max(near, std::min({c.p[0].z(), c.p[1].z(), c.p[2].z()}));
@@ -82,6 +93,8 @@ const cv::Mat& Rasterizer::render(const World& world, const std::vector<Triangle
   const Eigen::Vector3f tr = T_cw.translation().cast<float>();
   ground_.clear();
   solid_.clear();
+  own_road_y_ = static_cast<float>(T_wc.translation().y() + world.settings().camera_height);
+  level_tolerance_ = static_cast<float>(world.settings().level_clearance / 2);
   const auto& triangles = world.triangles();
   world.forEachTriangleNear(T_wc.translation(), settings_.far_distance, [&](int id) {
     gather(triangles[static_cast<std::size_t>(id)], id, world.textures(), R, tr);
@@ -100,6 +113,7 @@ const cv::Mat& Rasterizer::renderTriangles(const TextureBank& bank,
   const Eigen::Vector3f tr = T_cw.translation().cast<float>();
   ground_.clear();
   solid_.clear();
+  level_tolerance_ = std::numeric_limits<float>::infinity();  // no world, one level
   for (std::size_t i = 0; i < triangles.size(); ++i)
     gather(triangles[i], static_cast<int>(i), bank, R, tr);
   drawGathered(T_wc);

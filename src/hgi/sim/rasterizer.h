@@ -66,6 +66,8 @@ class Rasterizer {
   cv::Mat inverse_depth_;
   std::vector<CameraTriangle> ground_;  ///< painted in order, no depth test
   std::vector<CameraTriangle> solid_;   ///< front to back, depth-tested
+  float own_road_y_ = 0.f;      ///< height of the road under the camera (y down)
+  float level_tolerance_ = 0.f;  ///< stacked ground farther than this from it: another level
 };
 
 }  // namespace hgi::sim

@@ -27,6 +27,10 @@ struct Triangle {
   /// -1: a solid surface, drawn afterwards with the depth test.
   int ground_layer = -1;
   bool two_sided = false;
+  /// Ground with a road of another level above or below it (within WorldSettings::
+  /// level_reach): painted before the camera's own level, so the road it drives on is the
+  /// one it sees.
+  bool stacked = false;
 };
 
 /// Where a wall's texture goes: the rectangle [u0, u1] x [v0, v1] of texture coordinates,

@@ -292,32 +292,45 @@ class WorldBuilder {
   std::vector<std::pair<std::size_t, std::size_t>> findChunks() {
     std::vector<bool> covered(samples_.size(), false);
     // Ground-truth heights of two passes over one street differ (by a metre in places of
-    // KITTI 00): the shared road takes the mean height of every pass over it.
+    // KITTI 00): the shared road takes the mean height of every pass over it, lowered where
+    // that would bring a pass's camera closer than min_camera_height. Passes more than
+    // level_clearance apart are different levels (an overpass, a ramp): each gets its own.
     std::vector<double> height_sum(samples_.size(), 0.0);
+    std::vector<double> lowest(samples_.size(), 0.0);  // largest y: the lowest pass
     std::vector<int> passes(samples_.size(), 1);
     for (std::size_t k = 0; k < samples_.size(); ++k) {
       const Sample& smp = samples_[k];
-      height_sum[k] = smp.road.y();
+      height_sum[k] = lowest[k] = smp.road.y();
       double nearest = s_.cover_radius;
       int nearest_id = -1;
+      bool other_level = false;
       roads_.forEachNear(smp.road, s_.cover_radius, [&](int id) {
         const Sample& other = samples_[static_cast<std::size_t>(id)];
         const double d = GroundDistance(other.road, smp.road);
-        if (std::abs(other.arc - smp.arc) > s_.cover_exclusion && d < nearest) {
+        if (std::abs(other.arc - smp.arc) <= s_.cover_exclusion || d >= s_.cover_radius) return;
+        if (std::abs(other.road.y() - smp.road.y()) > s_.level_clearance) {
+          other_level = true;
+        } else if (d < nearest) {
           nearest = d;
           nearest_id = id;
         }
       });
       covered[k] = nearest_id >= 0;
       if (covered[k]) {
-        height_sum[static_cast<std::size_t>(nearest_id)] += smp.road.y();
-        ++passes[static_cast<std::size_t>(nearest_id)];
+        const auto n = static_cast<std::size_t>(nearest_id);
+        height_sum[n] += smp.road.y();
+        lowest[n] = std::max(lowest[n], smp.road.y());
+        ++passes[n];
       } else {
+        if (other_level) ++w_.separated_samples_;
         roads_.insert(smp.road, static_cast<int>(k));
       }
     }
+    const double max_drop = s_.camera_height - s_.min_camera_height;
     for (std::size_t k = 0; k < samples_.size(); ++k)
-      if (!covered[k]) samples_[k].road.y() = height_sum[k] / passes[k];
+      if (!covered[k])
+        samples_[k].road.y() = std::max(height_sum[k] / passes[k], lowest[k] - max_drop);
+    if (w_.separated_samples_ > 0) markStacked(covered);
     std::vector<std::pair<std::size_t, std::size_t>> chunks;
     for (std::size_t k = 0; k < samples_.size();) {
       if (covered[k]) {
@@ -332,6 +345,35 @@ class WorldBuilder {
       k = end + 1;
     }
     return chunks;
+  }
+
+  /// Marks the road samples with a road of another level (height differing by more than
+  /// level_clearance) within level_reach: their ribbons are painted below the camera's own.
+  void markStacked(const std::vector<bool>& covered) {
+    stacked_.assign(samples_.size(), false);
+    SpatialGrid built(s_.level_reach);
+    for (std::size_t k = 0; k < samples_.size(); ++k)
+      if (!covered[k]) built.insert(samples_[k].road, static_cast<int>(k));
+    for (std::size_t k = 0; k < samples_.size(); ++k) {
+      const Sample& smp = samples_[k];
+      built.forEachNear(smp.road, s_.level_reach, [&](int id) {
+        const Sample& other = samples_[static_cast<std::size_t>(id)];
+        if (std::abs(other.road.y() - smp.road.y()) > s_.level_clearance &&
+            GroundDistance(other.road, smp.road) < s_.level_reach)
+          stacked_[k] = true;
+      });
+    }
+  }
+  bool Stacked(std::size_t k) const { return !stacked_.empty() && stacked_[k]; }
+
+  /// The lowest road of another level under or beside a footprint (largest y), or `base`:
+  /// a building beside an upper road reaches down to the street below it.
+  double LowestStackedRoad(const Footprint& f, double base) const {
+    if (stacked_.empty()) return base;
+    for (std::size_t k = 0; k < samples_.size(); ++k)
+      if (stacked_[k] && samples_[k].road.y() > base && f.distance(samples_[k].road) < s_.level_reach)
+        base = samples_[k].road.y();
+    return base;
   }
 
   /// Lateral offset clamped on the inside of a curve so the ribbon does not fold over.
@@ -362,13 +404,15 @@ class WorldBuilder {
   }
 
   void AddGroundQuad(const Sample& a, const Sample& b, double lat0, double lat1, float u0, float u1,
-                     float va, float vb, int texture, int layer) {
+                     float va, float vb, int texture, int layer, bool stacked) {
     const Eigen::Vector3f p00 = At(a, lat0).cast<float>(), p01 = At(a, lat1).cast<float>();
     const Eigen::Vector3f p10 = At(b, lat0).cast<float>(), p11 = At(b, lat1).cast<float>();
     const float shade = s_.lighting.shade(-kDown);
     const Eigen::Vector2f t00(u0, va), t01(u1, va), t10(u0, vb), t11(u1, vb);
-    w_.triangles_.push_back({{p00, p01, p11}, {t00, t01, t11}, texture, shade, layer, true});
-    w_.triangles_.push_back({{p00, p11, p10}, {t00, t11, t10}, texture, shade, layer, true});
+    w_.triangles_.push_back(
+        {{p00, p01, p11}, {t00, t01, t11}, texture, shade, layer, true, stacked});
+    w_.triangles_.push_back(
+        {{p00, p11, p10}, {t00, t11, t10}, texture, shade, layer, true, stacked});
   }
 
   void buildChunk(std::size_t k0, std::size_t k1) {
@@ -387,9 +431,10 @@ class WorldBuilder {
       const auto wv = [&](const Sample& smp) {
         return static_cast<float>(smp.arc / s_.sidewalk_period);
       };
-      AddGroundQuad(a, b, -R, R, 0.f, 1.f, rv(a), rv(b), road_tex, kRoadLayer);
-      AddGroundQuad(a, b, R, R + S, 0.f, 1.f, wv(a), wv(b), walk_tex, kSidewalkLayer);
-      AddGroundQuad(a, b, -R, -R - S, 0.f, 1.f, wv(a), wv(b), walk_tex, kSidewalkLayer);
+      const bool stacked = Stacked(k) || Stacked(k + 1);
+      AddGroundQuad(a, b, -R, R, 0.f, 1.f, rv(a), rv(b), road_tex, kRoadLayer, stacked);
+      AddGroundQuad(a, b, R, R + S, 0.f, 1.f, wv(a), wv(b), walk_tex, kSidewalkLayer, stacked);
+      AddGroundQuad(a, b, -R, -R - S, 0.f, 1.f, wv(a), wv(b), walk_tex, kSidewalkLayer, stacked);
     }
     w_.road_length_ += samples_[k1].arc - samples_[k0].arc;
     for (double side : {1.0, -1.0}) {
@@ -427,9 +472,12 @@ class WorldBuilder {
         Building b;
         b.footprint = f;
         b.height = height + std::abs(sa.road.y() - sb.road.y()) + s_.plinth_sink;
+        const double base = std::max(sa.road.y(), sb.road.y());
+        const double lowest = LowestStackedRoad(f, base);
+        b.height += lowest - base;
         footprints_.insert(f.centre(), static_cast<int>(w_.buildings_.size()));
         w_.buildings_.push_back(b);
-        building_base_.push_back(std::max(sa.road.y(), sb.road.y()) + s_.plinth_sink);
+        building_base_.push_back(lowest + s_.plinth_sink);
         a += w + spacing;
         placed = true;
         break;
@@ -535,6 +583,7 @@ class WorldBuilder {
   SpatialGrid roads_;
   SpatialGrid footprints_;
   std::vector<double> building_base_;
+  std::vector<bool> stacked_;  ///< per sample; empty when the world has a single level
   std::vector<TextureJob> jobs_;
   int road_tex_ = 0, sidewalk_tex_ = 0, side_tex_ = 0, sign_tex_ = 0, pole_tex_ = 0;
 };

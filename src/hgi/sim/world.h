@@ -25,6 +25,19 @@ struct WorldSettings {
   double sidewalk_width = 5.0;      ///< beyond the road edge, reaching under the buildings
   double cover_radius = 7.0;        ///< a path sample this close to an existing road reuses it
   double cover_exclusion = 14.0;    ///< path within this arc length is not a revisit, metres
+  /// Passes over one street whose ground-truth heights differ by more than this get a road
+  /// each, at its own height (an overpass, a ramp, a hill road): the camera's 1.65 m plus
+  /// 1.35 m, so the other level is at least a car's roof (1.5 m) above the lower camera.
+  /// KITTI 02 and 08 have passes 4.4 and 6.4 m apart; 00 and 05 differ by 1.6 m at most.
+  double level_clearance = 3.0;
+  /// The road shared by passes of different heights (their mean) is lowered so that no
+  /// pass's camera is closer to it than this, metres (passes up to level_clearance apart
+  /// would leave 0.15 m). KITTI 00's mean leaves 0.75 m at worst: the bound lies just below,
+  /// so its renders stay as they were.
+  double min_camera_height = 0.7;
+  /// Ground ribbons of two levels this close (ground distance, metres) may overlap on screen:
+  /// both ribbons' full width, road and sidewalks (2 x (7 + 5)).
+  double level_reach = 24.0;
   double inner_curve_limit = 0.9;   ///< lateral extent on the inside of a curve, x radius
   double setback_min = 9.0;         ///< facade distance from the road centreline, metres
   double setback_max = 13.0;
@@ -100,6 +113,8 @@ class World {
   const std::vector<int>& carTextures() const { return car_textures_; }
   const WorldSettings& settings() const { return settings_; }
   int roadChunks() const { return road_chunks_; }
+  /// Road samples that got a road of their own because the road there was at another level.
+  int separatedSamples() const { return separated_samples_; }
   double roadLength() const { return road_length_; }
 
   /// Ids of triangles that may lie within `radius` (ground distance) of p.
@@ -128,6 +143,7 @@ class World {
   SpatialGrid slot_grid_;
   double max_triangle_radius_ = 0;
   int road_chunks_ = 0;
+  int separated_samples_ = 0;
   double road_length_ = 0;
   friend class WorldBuilder;
 };
