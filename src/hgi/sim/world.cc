@@ -431,6 +431,7 @@ class WorldBuilder {
       const auto wv = [&](const Sample& smp) {
         return static_cast<float>(smp.arc / s_.sidewalk_period);
       };
+      if (std::abs(a.road.y() - b.road.y()) > s_.road_step_max) continue;
       const bool stacked = Stacked(k) || Stacked(k + 1);
       AddGroundQuad(a, b, -R, R, 0.f, 1.f, rv(a), rv(b), road_tex, kRoadLayer, stacked);
       AddGroundQuad(a, b, R, R + S, 0.f, 1.f, wv(a), wv(b), walk_tex, kSidewalkLayer, stacked);

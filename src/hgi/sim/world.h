@@ -35,6 +35,11 @@ struct WorldSettings {
   /// would leave 0.15 m). KITTI 00's mean leaves 0.75 m at worst: the bound lies just below,
   /// so its renders stay as they were.
   double min_camera_height = 0.7;
+  /// Consecutive road samples (2 m apart) further apart in height than this are not joined:
+  /// where two levels part, the road they shared (lowered for the lower pass) and the upper
+  /// level's road going on would make a step that cuts through the lower camera's view. No
+  /// street is that steep (50%); KITTI 00's mean heights change by under 0.8 m a sample.
+  double road_step_max = 1.0;
   /// Ground ribbons of two levels this close (ground distance, metres) may overlap on screen:
   /// both ribbons' full width, road and sidewalks (2 x (7 + 5)).
   double level_reach = 24.0;

@@ -2,7 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "hgi/sim/rasterizer.h"
 #include "hgi/sim/shapes.h"
+#include "hgi/sim/source.h"
 
 namespace hgi::sim {
 namespace {
@@ -74,6 +80,126 @@ TEST(World, SeedChangesTheCityButNotItsDeterminism) {
   for (std::size_t i = 0; !differs && i < a.buildings().size(); ++i)
     differs = a.buildings()[i].height != c.buildings()[i].height;
   EXPECT_TRUE(differs);
+}
+
+/// A block driven twice, the second lap climbing `rise` metres (descending if negative) on a
+/// 60 m ramp after its first corner and staying there: two passes over the same streets at
+/// different heights. (Not on the start straight: the road extended 80 m beyond the path's
+/// end runs there, at the final height, and would be a third level over the ramp.)
+struct TwoLevels {
+  std::vector<geometry::SE3> poses;
+  std::vector<bool> lower_flat;  ///< frames on the lower level, off the ramp
+  std::vector<bool> upper_over;  ///< frames on the upper level with the whole drop below
+};
+TwoLevels TwoLevelPath(double rise) {
+  constexpr double kRampStart = 120.0, kRamp = 60.0;  // metres into the second lap
+  ShapeSettings s;
+  s.laps = 2;
+  const io::Trajectory t = MakeShapeTrajectory(s);
+  const double lap = ShapeLapLength(s);
+  TwoLevels out;
+  double arc = 0;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (i > 0) arc += (t.poses[i].pose.translation() - t.poses[i - 1].pose.translation()).norm();
+    Eigen::Vector3d c = t.poses[i].pose.translation();
+    c -= kDown * (rise * std::clamp((arc - lap - kRampStart) / kRamp, 0.0, 1.0));
+    out.poses.emplace_back(t.poses[i].pose.rotationMatrix(), c);
+    const double ramp_end = kRampStart + kRamp;
+    const bool first = arc < lap, second_off_ramp = arc > lap + ramp_end;
+    out.lower_flat.push_back(rise > 0 ? first : second_off_ramp);
+    out.upper_over.push_back(rise > 0 ? second_off_ramp : first && arc > ramp_end);
+  }
+  return out;
+}
+
+/// Height of the ground surface of triangle t under c (y, down), if c is over it.
+bool SurfaceUnder(const Triangle& t, const Eigen::Vector3d& c, double* y) {
+  const Eigen::Vector2d a(t.p[0].x(), t.p[0].z()), b(t.p[1].x(), t.p[1].z()),
+      d(t.p[2].x(), t.p[2].z()), q(c.x(), c.z());
+  const double area = (b - a).x() * (d - a).y() - (b - a).y() * (d - a).x();
+  if (std::abs(area) < 1e-9) return false;
+  const double l1 = ((q - a).x() * (d - a).y() - (q - a).y() * (d - a).x()) / area;
+  const double l2 = ((b - a).x() * (q - a).y() - (b - a).y() * (q - a).x()) / area;
+  constexpr double kOnEdge = 1e-6;  // a point on a shared edge belongs to both triangles
+  if (l1 < -kOnEdge || l2 < -kOnEdge || l1 + l2 > 1 + kOnEdge) return false;
+  *y = (1 - l1 - l2) * t.p[0].y() + l1 * t.p[1].y() + l2 * t.p[2].y();
+  return true;
+}
+
+TEST(World, EachLevelDrivesOnItsOwnRoad) {
+  // Camera view checked: 45 degrees either side (KITTI's is 41), to 50 m; no road may lie
+  // in the metre above the camera (the old mean-height road did, 4.4 m passes of KITTI 02).
+  constexpr double kHalfFov = 0.785, kViewRange = 50.0, kBandAbove = 1.0;
+  for (double rise : {0.0, 4.4, 6.0, -6.0}) {
+    const TwoLevels path = TwoLevelPath(rise);
+    std::vector<Eigen::Vector3d> centres;
+    for (const auto& T : path.poses) centres.push_back(T.translation());
+    const World world = MakeWorld(centres);
+    const WorldSettings& s = world.settings();
+    EXPECT_EQ(world.separatedSamples() > 0, std::abs(rise) > s.level_clearance) << rise;
+    // The road is extended 20 m before the start; the second lap, arriving at its tip from
+    // behind, leaves a gap of about 5 m there, on any trajectory (not a level's doing).
+    const Eigen::Vector3d tip =
+        path.poses[0].translation() - path.poses[0].rotationMatrix().col(2) * 20.0;
+    for (std::size_t i = 0; i < path.poses.size(); ++i) {
+      const Eigen::Vector3d c = path.poses[i].translation();
+      const Eigen::Vector3d forward = path.poses[i].rotationMatrix().col(2);
+      if (GroundDistance(c, tip) < s.cover_radius + s.sample_spacing) continue;
+      double below = std::numeric_limits<double>::infinity();  // nearest surface under c
+      bool band_clear = true;
+      world.forEachTriangleNear(c, kViewRange, [&](int id) {
+        const Triangle& t = world.triangles()[static_cast<std::size_t>(id)];
+        if (t.ground_layer < 0) return;
+        double y = 0;
+        if (SurfaceUnder(t, c, &y) && y > c.y()) below = std::min(below, y - c.y());
+        double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+        bool seen = false;
+        for (const auto& p : t.p) {
+          const Eigen::Vector3d v = p.cast<double>() - c;
+          const double ahead = v.dot(forward);
+          const double across = (v - forward * ahead - kDown * v.y()).norm();
+          seen |= ahead > 0 && ahead < kViewRange && std::atan2(across, ahead) < kHalfFov;
+          lo = std::min(lo, -v.y());  // height above the camera
+          hi = std::max(hi, -v.y());
+        }
+        if (seen && hi > 0 && lo < kBandAbove) band_clear = false;
+      });
+      // The camera is above its road, never under or in it.
+      ASSERT_GE(below, s.min_camera_height - 1e-3) << "rise " << rise << " frame " << i;
+      ASSERT_LE(below, s.camera_height + s.level_clearance) << "rise " << rise << " frame " << i;
+      // The lower level sees no road surface just above it (on the ramp the road itself
+      // climbs in front of the camera, so only level ground is checked).
+      if (path.lower_flat[i]) {
+        ASSERT_TRUE(band_clear) << "rise " << rise << " frame " << i;
+      }
+    }
+  }
+}
+
+TEST(World, TheUpperLevelSeesItsOwnRoadNotTheStreetBelow) {
+  // The upper lap is driven first, so its road has the lower triangle ids: painted in id
+  // order alone, the street below would cover it.
+  const TwoLevels path = TwoLevelPath(-6.0);
+  std::vector<Eigen::Vector3d> centres;
+  for (const auto& T : path.poses) centres.push_back(T.translation());
+  const World world = MakeWorld(centres);
+  const geometry::PinholeCamera camera = KittiDefaultCamera().scaled(0.25);
+  Rasterizer r(camera, RasterSettings{});
+  // Upper-level frames over the lower road: the image's bottom row, looking down in front,
+  // meets the own road 1.65 m below, not the one 7.65 m below.
+  const int rows = camera.height;
+  std::size_t checked = 0;
+  for (std::size_t i = 0; i < path.poses.size(); i += 25) {
+    if (!path.upper_over[i]) continue;
+    r.render(world, {}, path.poses[i]);
+    const double ray_y = (rows - 1 - camera.cy) / camera.fy;  // y per unit depth
+    const double own_depth = world.settings().camera_height / ray_y;
+    const float inv_z = r.depth().at<float>(rows - 1, camera.width / 2);
+    ASSERT_GT(inv_z, 0.f) << i;
+    EXPECT_NEAR(1.0 / inv_z, own_depth, 0.1 * own_depth) << "frame " << i;
+    ++checked;
+  }
+  EXPECT_GT(checked, 5u);
 }
 
 TEST(World, FootprintGeometry) {
