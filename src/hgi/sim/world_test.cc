@@ -126,10 +126,39 @@ bool SurfaceUnder(const Triangle& t, const Eigen::Vector3d& c, double* y) {
   return true;
 }
 
-TEST(World, EachLevelDrivesOnItsOwnRoad) {
-  // Camera view checked: 45 degrees either side (KITTI's is 41), to 50 m; no road may lie
-  // in the metre above the camera (the old mean-height road did, 4.4 m passes of KITTI 02).
+/// What a camera has around it: the nearest ground surface under it (metres below, inf if
+/// none) and whether ground lies in the metre above it within its view (45 degrees either
+/// side, KITTI's is 41, to 50 m), the old mean-height road did at KITTI 02's 4.4 m passes.
+struct View {
+  double below = std::numeric_limits<double>::infinity();
+  bool band_clear = true;
+};
+View Look(const World& world, const geometry::SE3& pose) {
   constexpr double kHalfFov = 0.785, kViewRange = 50.0, kBandAbove = 1.0;
+  const Eigen::Vector3d c = pose.translation();
+  const Eigen::Vector3d forward = pose.rotationMatrix().col(2);
+  View view;
+  world.forEachTriangleNear(c, kViewRange, [&](int id) {
+    const Triangle& t = world.triangles()[static_cast<std::size_t>(id)];
+    if (t.ground_layer < 0) return;
+    double y = 0;
+    if (SurfaceUnder(t, c, &y) && y > c.y()) view.below = std::min(view.below, y - c.y());
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    bool seen = false;
+    for (const auto& p : t.p) {
+      const Eigen::Vector3d v = p.cast<double>() - c;
+      const double ahead = v.dot(forward);
+      const double across = (v - forward * ahead - kDown * v.y()).norm();
+      seen |= ahead > 0 && ahead < kViewRange && std::atan2(across, ahead) < kHalfFov;
+      lo = std::min(lo, -v.y());  // height above the camera
+      hi = std::max(hi, -v.y());
+    }
+    if (seen && hi > 0 && lo < kBandAbove) view.band_clear = false;
+  });
+  return view;
+}
+
+TEST(World, EachLevelDrivesOnItsOwnRoad) {
   for (double rise : {0.0, 4.4, 6.0, -6.0}) {
     const TwoLevels path = TwoLevelPath(rise);
     std::vector<Eigen::Vector3d> centres;
@@ -142,35 +171,16 @@ TEST(World, EachLevelDrivesOnItsOwnRoad) {
     const Eigen::Vector3d tip =
         path.poses[0].translation() - path.poses[0].rotationMatrix().col(2) * 20.0;
     for (std::size_t i = 0; i < path.poses.size(); ++i) {
-      const Eigen::Vector3d c = path.poses[i].translation();
-      const Eigen::Vector3d forward = path.poses[i].rotationMatrix().col(2);
-      if (GroundDistance(c, tip) < s.cover_radius + s.sample_spacing) continue;
-      double below = std::numeric_limits<double>::infinity();  // nearest surface under c
-      bool band_clear = true;
-      world.forEachTriangleNear(c, kViewRange, [&](int id) {
-        const Triangle& t = world.triangles()[static_cast<std::size_t>(id)];
-        if (t.ground_layer < 0) return;
-        double y = 0;
-        if (SurfaceUnder(t, c, &y) && y > c.y()) below = std::min(below, y - c.y());
-        double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-        bool seen = false;
-        for (const auto& p : t.p) {
-          const Eigen::Vector3d v = p.cast<double>() - c;
-          const double ahead = v.dot(forward);
-          const double across = (v - forward * ahead - kDown * v.y()).norm();
-          seen |= ahead > 0 && ahead < kViewRange && std::atan2(across, ahead) < kHalfFov;
-          lo = std::min(lo, -v.y());  // height above the camera
-          hi = std::max(hi, -v.y());
-        }
-        if (seen && hi > 0 && lo < kBandAbove) band_clear = false;
-      });
+      if (GroundDistance(path.poses[i].translation(), tip) < s.cover_radius + s.sample_spacing)
+        continue;
+      const View view = Look(world, path.poses[i]);
       // The camera is above its road, never under or in it.
-      ASSERT_GE(below, s.min_camera_height - 1e-3) << "rise " << rise << " frame " << i;
-      ASSERT_LE(below, s.camera_height + s.level_clearance) << "rise " << rise << " frame " << i;
+      ASSERT_GE(view.below, s.min_camera_height - 1e-3) << "rise " << rise << " frame " << i;
+      ASSERT_LE(view.below, s.camera_height + s.level_clearance) << "rise " << rise << " " << i;
       // The lower level sees no road surface just above it (on the ramp the road itself
       // climbs in front of the camera, so only level ground is checked).
       if (path.lower_flat[i]) {
-        ASSERT_TRUE(band_clear) << "rise " << rise << " frame " << i;
+        ASSERT_TRUE(view.band_clear) << "rise " << rise << " frame " << i;
       }
     }
   }
