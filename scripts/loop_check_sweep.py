@@ -14,21 +14,13 @@ The runs need `--verify-features both` (the `geometric_inliers` column of querie
 """
 import argparse
 import csv
-import math
+
+import kitti_poses
 
 
 def load(poses, queries, min_gap=50, min_travel=30.0, radius=6.0):
-    pos = []
-    for line in open(poses):
-        v = [float(x) for x in line.split()]
-        pos.append((v[3], v[7], v[11]))
-    travel = [0.0]
-    for i in range(1, len(pos)):
-        travel.append(travel[-1] + math.dist(pos[i], pos[i - 1]))
-
-    def is_pair(i, j):
-        return (i - j > min_gap and travel[i] - travel[j] >= min_travel
-                and math.dist(pos[i], pos[j]) <= radius)
+    pos = kitti_poses.positions(poses)
+    is_pair = kitti_poses.loop_pair_rule(pos, min_gap, min_travel, radius)
 
     cells = {}  # frames by ground cell of the radius, for the "has a loop" test
     for j, p in enumerate(pos):

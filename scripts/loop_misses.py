@@ -24,6 +24,8 @@ With -v every loop query is listed; false positives are always listed.
 import argparse
 import collections
 import csv
+
+import kitti_poses
 import math
 
 
@@ -40,17 +42,8 @@ def main():
     parser.add_argument("-v", action="store_true")
     args = parser.parse_args()
 
-    positions = []
-    for line in open(args.poses):
-        v = [float(x) for x in line.split()]
-        positions.append((v[3], v[7], v[11]))
-    travel = [0.0]
-    for i in range(1, len(positions)):
-        travel.append(travel[-1] + math.dist(positions[i], positions[i - 1]))
-
-    def is_pair(i, j):
-        return (i - j > args.min_gap and travel[i] - travel[j] >= args.min_travel
-                and math.dist(positions[i], positions[j]) <= args.radius)
+    positions = kitti_poses.positions(args.poses)
+    is_pair = kitti_poses.loop_pair_rule(positions, args.min_gap, args.min_travel, args.radius)
 
     stored, closed = [], set()
     classes = collections.Counter()
