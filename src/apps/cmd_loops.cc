@@ -45,6 +45,7 @@ struct LoopsOptions {
   int min_inliers = -1, verify_candidates = -1, max_hamming = -1, verify_max_features = -1;
   double verify_ratio = -1, ransac_threshold = -1, max_planar_ratio = -1;
   int min_geometric_inliers = -1, consistency = -1, consistency_frames = -1;
+  int min_orb_only_inliers = -1;
   double min_inlier_ratio = -1;
   std::string normaliser, verify_features;
 };
@@ -99,6 +100,7 @@ loop::LoopSettings DetectorSettings(const LoopsOptions& o, const io::Settings& s
   if (o.ransac_threshold >= 0) v.ransac_threshold_px = o.ransac_threshold;
   if (o.min_geometric_inliers >= 0) v.min_geometric_inliers = o.min_geometric_inliers;
   if (o.min_inlier_ratio >= 0) v.min_inlier_ratio = o.min_inlier_ratio;
+  if (o.min_orb_only_inliers >= 0) v.min_orb_only_inliers = o.min_orb_only_inliers;
   s.setVerification(v);
   loop::ConsistencySettings c = s.consistency();
   if (o.consistency >= 0) c.queries = static_cast<std::size_t>(o.consistency);
@@ -147,7 +149,8 @@ nlohmann::json SettingsJson(const loop::LoopSettings& s) {
             {"most_inliers", s.verification().most_inliers},
             {"max_hamming", s.verification().max_hamming},
             {"min_geometric_inliers", s.verification().min_geometric_inliers},
-            {"min_inlier_ratio", s.verification().min_inlier_ratio}}},
+            {"min_inlier_ratio", s.verification().min_inlier_ratio},
+            {"min_orb_only_inliers", s.verification().min_orb_only_inliers}}},
           {"consistency",
            {{"queries", s.consistency().queries},
             {"max_frame_gap", s.consistency().max_frame_gap},
@@ -386,6 +389,9 @@ void RegisterLoopsCommand(CLI::App& app) {
                   "(merged SuperPoint/SIFT set) or both (each must pass)");
   cmd->add_option("--min-geometric-inliers", o->min_geometric_inliers,
                   "Verification with both feature sets: inliers of the geometric set");
+  cmd->add_option("--min-orb-only-inliers", o->min_orb_only_inliers,
+                  "Verification with both feature sets: ORB inliers that pass alone when the "
+                  "geometric set fails (0: off)");
   cmd->add_option("--min-inlier-ratio", o->min_inlier_ratio,
                   "Verification: smallest fraction of the matches that are inliers (0: no test)");
   cmd->add_option("--consistency", o->consistency,

@@ -179,8 +179,11 @@ VerificationResult VerifyPair(const VerificationFeatures& all_query,
 }
 
 bool Passes(const VerificationResult& result, const VerificationSettings& settings) {
+  const bool orb_alone = settings.min_orb_only_inliers > 0 &&
+                         result.inliers >= settings.min_orb_only_inliers;
   const bool geometric_ok = settings.features != VerificationFeatureKind::kBoth ||
-                            result.geometric_inliers >= settings.min_geometric_inliers;
+                            result.geometric_inliers >= settings.min_geometric_inliers ||
+                            orb_alone;
   return result.inliers >= settings.min_inliers && geometric_ok &&
          result.inliers >= settings.min_inlier_ratio * result.matches &&
          result.homography_inliers <= settings.max_planar_ratio * result.inliers;
@@ -222,8 +225,14 @@ VerificationResult CandidateVerifier::verify(const VerificationFeatures& geometr
   second.max_planar_ratio = 1;
   const int geometric_inliers = VerifyPair(geometric, stored_geometric_[entry], second).inliers;
   VerificationResult result;
-  if (geometric_inliers >= settings_.min_geometric_inliers)
+  if (geometric_inliers >= settings_.min_geometric_inliers) {
     result = VerifyPair(orb, stored_[entry], primary);
+  } else if (settings_.min_orb_only_inliers > 0) {
+    // The geometric set failed: the ORB set alone decides, with its own (higher) count.
+    VerificationSettings alone = primary;
+    alone.min_inliers = std::max(primary.min_inliers, settings_.min_orb_only_inliers);
+    result = VerifyPair(orb, stored_[entry], alone);
+  }
   result.geometric_inliers = geometric_inliers;
   return result;
 }

@@ -84,6 +84,12 @@ struct VerificationSettings {
   /// its repeated texture also matches many points that no single geometry explains (ours;
   /// chosen on the training renders, docs/LOOPS.md, fifth round).
   double min_inlier_ratio = 0;
+  /// With `features` kBoth: a candidate whose merged geometric set fails (a small SuperPoint
+  /// set, e.g. about 105 keypoints at width 320, gives a true revisit too few ratio-test
+  /// matches for a RANSAC) still passes when its ORB set alone has at least this many
+  /// inliers; 0: off, both sets must pass (ours; chosen on the training renders,
+  /// docs/LOOPS.md, sixth round).
+  int min_orb_only_inliers = 0;
 };
 
 /// The merged geometric features a stored frame keeps for verification.
@@ -117,7 +123,8 @@ VerificationResult VerifyPair(const VerificationFeatures& query, const Verificat
                               const VerificationSettings& settings);
 
 /// Enough fundamental-matrix inliers, a large enough inlier ratio, not explained by one plane
-/// (max_planar_ratio) and, with kBoth, enough inliers of the geometric set too.
+/// (max_planar_ratio) and, with kBoth, enough inliers of the geometric set too (or, with
+/// min_orb_only_inliers, that many ORB inliers instead).
 bool Passes(const VerificationResult& result, const VerificationSettings& settings);
 
 /// The verification stage of a detector: keeps each stored frame's features (when enabled)
@@ -134,7 +141,8 @@ class CandidateVerifier {
   void store(const VerificationFeatures& geometric, const VerificationFeatures& orb);
   /// Verifies the query (its two sets, as for store) against stored entry `entry`. With
   /// kBoth the ORB set gives `inliers` and is matched only when the geometric set (matched
-  /// first, the cheaper) passed; otherwise `inliers` and `matches` stay 0. `to_beat`: the
+  /// first, the cheaper) passed, or failed with min_orb_only_inliers on (then the ORB set
+  /// alone must reach that many); otherwise `inliers` and `matches` stay 0. `to_beat`: the
   /// inliers of the candidate chosen so far (most-inliers choice); a candidate with no more
   /// matches than that cannot replace it, so its RANSAC is skipped (inliers 0).
   VerificationResult verify(const VerificationFeatures& geometric, const VerificationFeatures& orb,

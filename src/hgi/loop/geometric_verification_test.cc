@@ -132,6 +132,37 @@ TEST_F(RenderedPairs, BothFeatureSetsMustPass) {
   EXPECT_FALSE(stricter.passes(again));
 }
 
+// The ORB set alone when the geometric set fails: with a geometric-set threshold above what
+// the revisit's SIFT matches give, the revisit passes on its ORB inliers when the ORB-only
+// count is at most its own, fails above it, and the other side of the block (few ORB
+// inliers) fails at that count though its ORB set is now matched too.
+TEST_F(RenderedPairs, OrbSetAlonePassesWhenTheGeometricSetFails) {
+  VerificationSettings settings;
+  settings.enabled = true;
+  settings.features = VerificationFeatureKind::kBoth;
+  settings.min_inliers = 20;
+  CandidateVerifier both(settings);
+  both.store(first_lap_, orb_first_lap_);
+  const VerificationResult revisit = both.verify(second_lap_, orb_second_lap_, 0);
+  const VerificationResult other_orb = VerifyPair(orb_elsewhere_, orb_first_lap_, settings);
+  ASSERT_GT(revisit.inliers, other_orb.inliers);
+  settings.min_geometric_inliers = revisit.geometric_inliers + 1;  // the geometric set fails
+  for (const int orb_only : {revisit.inliers, revisit.inliers + 1}) {
+    settings.min_orb_only_inliers = orb_only;
+    CandidateVerifier verifier(settings);
+    verifier.store(first_lap_, orb_first_lap_);
+    const VerificationResult r = verifier.verify(second_lap_, orb_second_lap_, 0);
+    EXPECT_EQ(r.geometric_inliers, revisit.geometric_inliers);
+    EXPECT_LT(r.geometric_inliers, settings.min_geometric_inliers);
+    EXPECT_EQ(verifier.passes(r), orb_only == revisit.inliers) << r.inliers << " ORB inliers";
+  }
+  settings.min_orb_only_inliers = revisit.inliers;
+  CandidateVerifier verifier(settings);
+  verifier.store(first_lap_, orb_first_lap_);
+  const VerificationResult other = verifier.verify(elsewhere_, orb_elsewhere_, 0);
+  EXPECT_FALSE(verifier.passes(other)) << other.inliers << " ORB inliers";
+}
+
 // The inlier ratio: the revisit explains most of its matches, and a ratio above its own
 // fails it.
 TEST_F(RenderedPairs, InlierRatioTest) {
@@ -288,6 +319,24 @@ TEST(Passes, NeedsTheInliersAndNoPlanarExplanation) {
   EXPECT_FALSE(Passes(r, settings));  // 36 > 0.8 * 40: one plane explains the matches
   r.homography_inliers = 30;
   EXPECT_TRUE(Passes(r, settings));
+}
+
+// Both sets: the geometric set's inliers, or with the ORB-only count that many ORB inliers.
+TEST(Passes, BothSetsOrTheOrbSetAlone) {
+  VerificationSettings settings;
+  settings.features = VerificationFeatureKind::kBoth;
+  settings.min_inliers = 30;
+  settings.min_geometric_inliers = 10;
+  VerificationResult r;
+  r.inliers = 120;
+  r.geometric_inliers = 9;
+  EXPECT_FALSE(Passes(r, settings));  // ORB-only off
+  settings.min_orb_only_inliers = 100;
+  EXPECT_TRUE(Passes(r, settings));
+  r.inliers = 99;
+  EXPECT_FALSE(Passes(r, settings));
+  r.geometric_inliers = 10;
+  EXPECT_TRUE(Passes(r, settings));  // both sets pass: the ordinary 30 ORB inliers suffice
 }
 
 }  // namespace

@@ -34,6 +34,7 @@ LoopSettings::LoopSettings() {
   verification.most_inliers = kVerificationMostInliers;
   verification.min_geometric_inliers = kVerificationMinGeometricInliers;
   verification.min_inlier_ratio = kVerificationMinInlierRatio;
+  verification.min_orb_only_inliers = kVerificationMinOrbOnlyInliers;
   setVerification(verification);
   setConsistency({kConsistencyQueries, kConsistencyMaxFrameGap});
   hgi.fusion.threshold = kHgiThreshold;
@@ -126,6 +127,7 @@ LoopSettings LoopSettings::FromSettings(const io::Settings& s) {
   v.max_features = static_cast<std::size_t>(max_features);
   v.min_geometric_inliers = s.getInt("Loop.verify.minGeometricInliers", v.min_geometric_inliers);
   v.min_inlier_ratio = s.getDouble("Loop.verify.minInlierRatio", v.min_inlier_ratio);
+  v.min_orb_only_inliers = s.getInt("Loop.verify.minOrbOnlyInliers", v.min_orb_only_inliers);
   o.setVerification(v);
   ConsistencySettings c = o.consistency();
   const int queries = s.getInt("Loop.consistency", static_cast<int>(c.queries));
@@ -162,6 +164,8 @@ void LoopSettings::validate(const std::string& origin) const {
         "geometric verification needs at least 8 geometric-set inliers (8-point F)");
   check(v.min_inlier_ratio >= 0 && v.min_inlier_ratio <= 1,
         "the verification's inlier ratio must be in [0, 1]");
+  check(v.min_orb_only_inliers == 0 || v.min_orb_only_inliers >= v.min_inliers,
+        "the ORB-only inliers must be 0 (off) or at least the ORB inliers of both sets");
   check(consistency().queries >= 1, "the consistency test needs at least 1 query");
   check(consistency().max_frame_gap >= 0, "the consistency frame gap must not be negative");
 }

@@ -44,6 +44,9 @@ struct LoopSettings {
   static constexpr double kVerificationMinInlierRatio = 0;
   static constexpr std::size_t kConsistencyQueries = 3;
   static constexpr long kConsistencyMaxFrameGap = 30;
+  /// The ORB set alone when the merged SuperPoint set fails (0: off; docs/LOOPS.md, sixth
+  /// round).
+  static constexpr int kVerificationMinOrbOnlyInliers = 0;
   /// The same rule without verification (`--no-verify` users pass these): HGI 0.655, one
   /// model 0.66 (docs/LOOPS.md, first round).
   static constexpr double kUnverifiedHgiThreshold = 0.655;
@@ -64,7 +67,7 @@ struct LoopSettings {
   /// Loop.verify.minInliers, Loop.verify.ratio, Loop.verify.ransacThreshold,
   /// Loop.verify.features, Loop.verify.maxFeatures, Loop.verify.maxHamming,
   /// Loop.verify.maxPlanarRatio, Loop.verify.mostInliers, Loop.verify.minGeometricInliers,
-  /// Loop.verify.minInlierRatio, Loop.consistency, Loop.consistencyFrames,
+  /// Loop.verify.minInlierRatio, Loop.verify.minOrbOnlyInliers, Loop.consistency, Loop.consistencyFrames,
   /// Loop.hgi.threshold, Loop.geometric.threshold,
   /// Loop.salient.threshold, Loop.orb.threshold, Loop.orb.storageThreshold,
   /// Loop.orb.consistency.

@@ -1,0 +1,37 @@
+// The Loop.* keys of a settings file reach the detectors, and out-of-range values are input
+// errors naming the file.
+
+#include "hgi/loop/loop_settings.h"
+
+#include <gtest/gtest.h>
+
+#include "hgi/util/error.h"
+
+namespace hgi::loop {
+namespace {
+
+TEST(LoopSettings, OrbOnlyInliersAreReadAndChecked) {
+  const LoopSettings defaults;
+  EXPECT_EQ(defaults.verification().min_orb_only_inliers,
+            LoopSettings::kVerificationMinOrbOnlyInliers);
+  const LoopSettings read = LoopSettings::FromSettings(io::Settings::FromString(
+      "%YAML:1.0\nLoop.verify.minOrbOnlyInliers: 120\n", "orb-only.yaml"));
+  // Every mode verifies with it.
+  EXPECT_EQ(read.hgi.verification.min_orb_only_inliers, 120);
+  EXPECT_EQ(read.geometric.verification.min_orb_only_inliers, 120);
+  EXPECT_EQ(read.salient.verification.min_orb_only_inliers, 120);
+  EXPECT_EQ(read.orb.verification.min_orb_only_inliers, 120);
+  read.validate("orb-only.yaml");
+  // Below the ORB inliers that both sets need, it would accept on less evidence than both.
+  LoopSettings low = read;
+  VerificationSettings v = low.verification();
+  v.min_orb_only_inliers = v.min_inliers - 1;
+  low.setVerification(v);
+  EXPECT_THROW(low.validate("low.yaml"), InputError);
+  v.min_orb_only_inliers = 0;  // off
+  low.setVerification(v);
+  EXPECT_NO_THROW(low.validate("off.yaml"));
+}
+
+}  // namespace
+}  // namespace hgi::loop
