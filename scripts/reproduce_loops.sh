@@ -18,6 +18,8 @@
 #   DOCS      where the table and figures go                                 (docs)
 #   SKIP_DONE 1: a sequence whose OUT/NN/table.md exists is not run again (its earlier run,
 #             same arguments, goes into the table): one table from runs made one at a time
+# Each table ends with the averages over the sequences (scripts/loop_table_averages.py): once
+# without KITTI 08 (the six sequences with loops of the paper), once over all.
 # Sequence 08 revisits its streets in the opposite direction: an extra row beyond the paper.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -46,6 +48,7 @@ run_loops() {  # input, name, output folder; the process CPU time goes to OUT/NN
 
 tables=()
 gap_tables=()
+evals=()  # NAME=OUT/NN/evaluation.json, for the averages
 for s in "${sequences[@]}"; do
   if [ -n "${KITTI:-}" ]; then
     input="$KITTI/sequences/$s"
@@ -62,6 +65,7 @@ for s in "${sequences[@]}"; do
   fi
   tables+=("$out/$s/table.md")
   gap_tables+=("$out/$s/table_frame_gap_only.md")
+  evals+=("KITTI $s=$out/$s/evaluation.json")
   cp "$out/$s/pr_curves.png" "$docs/images/loops/kitti$s-pr.png"
 done
 for e in ${EUROC:-}; do
@@ -70,6 +74,7 @@ for e in ${EUROC:-}; do
   if [ -f "$out/euroc-$name/table.md" ]; then
     tables+=("$out/euroc-$name/table.md")
     gap_tables+=("$out/euroc-$name/table_frame_gap_only.md")
+    evals+=("EuRoC $name=$out/euroc-$name/evaluation.json")
   fi
 done
 
@@ -77,14 +82,18 @@ done
   echo "<!-- written by scripts/reproduce_loops.sh on $(date -u +%F); do not edit by hand -->"
   echo
   echo "Loop detection, precision (P) and recall (R) in %, at each mode's default threshold;"
-  echo "ground truth 6 m / more than 50 frames / at least 30 m travelled."
+  echo "ground truth 6 m / more than 50 frames / at least 30 m travelled. Averages: the mean of"
+  echo "the rows above (a mode with no detection on a sequence counts as precision 100 there),"
+  echo "without KITTI 08 (the extra row) and with it."
   echo
   head -n 2 "${tables[0]}"
   for t in "${tables[@]}"; do sed -n '3,$p' "$t"; done
+  python3 scripts/loop_table_averages.py --extra "KITTI 08" "${evals[@]}"
   echo
   echo "The same detections under the literature's frame-gap-only rule (6 m, more than 50 frames):"
   echo
   head -n 2 "${gap_tables[0]}"
   for t in "${gap_tables[@]}"; do sed -n '3,$p' "$t"; done
+  python3 scripts/loop_table_averages.py --rule frame_gap_only_rule --extra "KITTI 08" "${evals[@]}"
 } >"$docs/LOOPS_TABLE.md"
 echo "wrote $docs/LOOPS_TABLE.md"
