@@ -46,7 +46,7 @@ struct LoopsOptions {
   double verify_ratio = -1, ransac_threshold = -1, max_planar_ratio = -1;
   int min_geometric_inliers = -1, consistency = -1, consistency_frames = -1;
   int min_orb_only_inliers = -1;
-  double min_inlier_ratio = -1;
+  double min_inlier_ratio = -1, geometric_ratio = -1;
   std::string normaliser, verify_features;
 };
 
@@ -101,6 +101,7 @@ loop::LoopSettings DetectorSettings(const LoopsOptions& o, const io::Settings& s
   if (o.min_geometric_inliers >= 0) v.min_geometric_inliers = o.min_geometric_inliers;
   if (o.min_inlier_ratio >= 0) v.min_inlier_ratio = o.min_inlier_ratio;
   if (o.min_orb_only_inliers >= 0) v.min_orb_only_inliers = o.min_orb_only_inliers;
+  if (o.geometric_ratio >= 0) v.geometric_ratio = o.geometric_ratio;
   s.setVerification(v);
   loop::ConsistencySettings c = s.consistency();
   if (o.consistency >= 0) c.queries = static_cast<std::size_t>(o.consistency);
@@ -150,7 +151,8 @@ nlohmann::json SettingsJson(const loop::LoopSettings& s) {
             {"max_hamming", s.verification().max_hamming},
             {"min_geometric_inliers", s.verification().min_geometric_inliers},
             {"min_inlier_ratio", s.verification().min_inlier_ratio},
-            {"min_orb_only_inliers", s.verification().min_orb_only_inliers}}},
+            {"min_orb_only_inliers", s.verification().min_orb_only_inliers},
+            {"geometric_ratio", s.verification().geometric_ratio}}},
           {"consistency",
            {{"queries", s.consistency().queries},
             {"max_frame_gap", s.consistency().max_frame_gap},
@@ -392,6 +394,8 @@ void RegisterLoopsCommand(CLI::App& app) {
   cmd->add_option("--min-orb-only-inliers", o->min_orb_only_inliers,
                   "Verification with both feature sets: ORB inliers that pass alone when the "
                   "geometric set fails (0: off)");
+  cmd->add_option("--verify-geometric-ratio", o->geometric_ratio,
+                  "Verification with both feature sets: Lowe's ratio of the geometric set");
   cmd->add_option("--min-inlier-ratio", o->min_inlier_ratio,
                   "Verification: smallest fraction of the matches that are inliers (0: no test)");
   cmd->add_option("--consistency", o->consistency,

@@ -221,6 +221,7 @@ VerificationResult CandidateVerifier::verify(const VerificationFeatures& geometr
   // than the ORB set); a candidate it rejects cannot pass, so its ORB set is not matched.
   VerificationSettings second = settings_;
   second.min_inliers = settings_.min_geometric_inliers;
+  second.ratio = settings_.geometric_ratio;
   second.min_inlier_ratio = 0;  // the ratio and planar tests are the ORB set's
   second.max_planar_ratio = 1;
   const int geometric_inliers = VerifyPair(geometric, stored_geometric_[entry], second).inliers;

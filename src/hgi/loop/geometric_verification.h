@@ -90,6 +90,11 @@ struct VerificationSettings {
   /// inliers; 0: off, both sets must pass (ours; chosen on the training renders,
   /// docs/LOOPS.md, sixth round).
   int min_orb_only_inliers = 0;
+  /// With `features` kBoth: Lowe's ratio for the merged geometric set (the ORB set keeps
+  /// `ratio`). About 105 points leave few ratio-test matches between two views of one place;
+  /// a looser ratio keeps more for its RANSAC (Lowe 2004's 0.8 as `ratio`; docs/LOOPS.md,
+  /// sixth round).
+  double geometric_ratio = 0.8;
 };
 
 /// The merged geometric features a stored frame keeps for verification.

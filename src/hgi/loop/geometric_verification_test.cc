@@ -163,6 +163,35 @@ TEST_F(RenderedPairs, OrbSetAlonePassesWhenTheGeometricSetFails) {
   EXPECT_FALSE(verifier.passes(other)) << other.inliers << " ORB inliers";
 }
 
+// The geometric set's own ratio test: looser than the ORB set's, it keeps at least as many
+// of the revisit's geometric-set matches; stricter, fewer inliers, and a geometric-set
+// threshold that Lowe's 0.8 meets then fails, whatever the ORB set gives (it keeps its own).
+TEST_F(RenderedPairs, GeometricSetHasItsOwnRatioTest) {
+  VerificationSettings settings;
+  settings.enabled = true;
+  settings.features = VerificationFeatureKind::kBoth;
+  settings.min_inliers = 20;
+  const auto verify = [&](double geometric_ratio) {
+    settings.geometric_ratio = geometric_ratio;
+    CandidateVerifier verifier(settings);
+    verifier.store(first_lap_, orb_first_lap_);
+    return verifier.verify(second_lap_, orb_second_lap_, 0);
+  };
+  VerificationSettings looser_pair;
+  looser_pair.ratio = 0.9;
+  EXPECT_GE(VerifyPair(second_lap_, first_lap_, looser_pair).matches,
+            VerifyPair(second_lap_, first_lap_, VerificationSettings{}).matches);
+  const VerificationResult lowe = verify(0.8);
+  const VerificationResult strict = verify(0.3);
+  ASSERT_GE(lowe.geometric_inliers, settings.min_geometric_inliers);
+  EXPECT_LT(strict.geometric_inliers, lowe.geometric_inliers);
+  settings.min_geometric_inliers = lowe.geometric_inliers;
+  EXPECT_TRUE(CandidateVerifier(settings).passes(verify(0.8)));
+  const VerificationResult strict_fails = verify(0.3);
+  EXPECT_FALSE(CandidateVerifier(settings).passes(strict_fails));
+  EXPECT_GE(lowe.inliers, settings.min_inliers);  // the ORB set, matched with its own ratio
+}
+
 // The inlier ratio: the revisit explains most of its matches, and a ratio above its own
 // fails it.
 TEST_F(RenderedPairs, InlierRatioTest) {

@@ -35,6 +35,7 @@ LoopSettings::LoopSettings() {
   verification.min_geometric_inliers = kVerificationMinGeometricInliers;
   verification.min_inlier_ratio = kVerificationMinInlierRatio;
   verification.min_orb_only_inliers = kVerificationMinOrbOnlyInliers;
+  verification.geometric_ratio = kVerificationGeometricRatio;
   setVerification(verification);
   setConsistency({kConsistencyQueries, kConsistencyMaxFrameGap});
   hgi.fusion.threshold = kHgiThreshold;
@@ -128,6 +129,7 @@ LoopSettings LoopSettings::FromSettings(const io::Settings& s) {
   v.min_geometric_inliers = s.getInt("Loop.verify.minGeometricInliers", v.min_geometric_inliers);
   v.min_inlier_ratio = s.getDouble("Loop.verify.minInlierRatio", v.min_inlier_ratio);
   v.min_orb_only_inliers = s.getInt("Loop.verify.minOrbOnlyInliers", v.min_orb_only_inliers);
+  v.geometric_ratio = s.getDouble("Loop.verify.geometricRatio", v.geometric_ratio);
   o.setVerification(v);
   ConsistencySettings c = o.consistency();
   const int queries = s.getInt("Loop.consistency", static_cast<int>(c.queries));
@@ -154,6 +156,8 @@ void LoopSettings::validate(const std::string& origin) const {
   check(v.candidates >= 1, "geometric verification needs at least 1 candidate");
   check(v.min_inliers >= 8, "geometric verification needs at least 8 inliers (8-point F)");
   check(v.ratio > 0 && v.ratio <= 1, "the verification ratio test must be in (0, 1]");
+  check(v.geometric_ratio > 0 && v.geometric_ratio <= 1,
+        "the geometric set's ratio test must be in (0, 1]");
   check(v.ransac_threshold_px > 0, "the RANSAC threshold must be positive");
   check(v.max_planar_ratio > 0 && v.max_planar_ratio <= 1,
         "the verification's planar ratio must be in (0, 1]");

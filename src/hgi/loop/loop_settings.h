@@ -47,6 +47,8 @@ struct LoopSettings {
   /// The ORB set alone when the merged SuperPoint set fails (0: off; docs/LOOPS.md, sixth
   /// round).
   static constexpr int kVerificationMinOrbOnlyInliers = 0;
+  /// Lowe's ratio of the merged SuperPoint set (Lowe 2004's 0.8; docs/LOOPS.md, sixth round).
+  static constexpr double kVerificationGeometricRatio = 0.8;
   /// The same rule without verification (`--no-verify` users pass these): HGI 0.655, one
   /// model 0.66 (docs/LOOPS.md, first round).
   static constexpr double kUnverifiedHgiThreshold = 0.655;
@@ -67,7 +69,8 @@ struct LoopSettings {
   /// Loop.verify.minInliers, Loop.verify.ratio, Loop.verify.ransacThreshold,
   /// Loop.verify.features, Loop.verify.maxFeatures, Loop.verify.maxHamming,
   /// Loop.verify.maxPlanarRatio, Loop.verify.mostInliers, Loop.verify.minGeometricInliers,
-  /// Loop.verify.minInlierRatio, Loop.verify.minOrbOnlyInliers, Loop.consistency, Loop.consistencyFrames,
+  /// Loop.verify.minInlierRatio, Loop.verify.minOrbOnlyInliers, Loop.verify.geometricRatio,
+  /// Loop.consistency, Loop.consistencyFrames,
   /// Loop.hgi.threshold, Loop.geometric.threshold,
   /// Loop.salient.threshold, Loop.orb.threshold, Loop.orb.storageThreshold,
   /// Loop.orb.consistency.

@@ -33,5 +33,18 @@ TEST(LoopSettings, OrbOnlyInliersAreReadAndChecked) {
   EXPECT_NO_THROW(low.validate("off.yaml"));
 }
 
+TEST(LoopSettings, GeometricRatioIsReadAndChecked) {
+  EXPECT_EQ(LoopSettings().verification().geometric_ratio, LoopSettings::kVerificationGeometricRatio);
+  const LoopSettings read = LoopSettings::FromSettings(
+      io::Settings::FromString("%YAML:1.0\nLoop.verify.geometricRatio: 0.9\n", "ratio.yaml"));
+  EXPECT_DOUBLE_EQ(read.hgi.verification.geometric_ratio, 0.9);
+  EXPECT_DOUBLE_EQ(read.hgi.verification.ratio, 0.8);  // the ORB set's stays
+  LoopSettings bad = read;
+  VerificationSettings v = bad.verification();
+  v.geometric_ratio = 1.5;
+  bad.setVerification(v);
+  EXPECT_THROW(bad.validate("bad.yaml"), InputError);
+}
+
 }  // namespace
 }  // namespace hgi::loop
