@@ -6,7 +6,7 @@ the candidates of the `k` queries ending with it chain (consistency.h); pooled a
 per-run TP / FP for each row. Exact for the ORB threshold of the run, an approximation for
 the others (a stricter check can report another candidate).
 
-    python3 scripts/loop_check_sweep.py [--threshold 0.643] [--gap 30] [--bold ORB,GEO,K] \\
+    python3 scripts/loop_check_sweep.py [--threshold 0.644] [--gap 30] [--bold ORB,GEO,K] \\
         [--rows "ORB,GEO,K ..."] [--label LABEL] NAME=POSES.txt:RUN/hgi/queries.csv ...
 
 The runs need `--verify-features both` (the `geometric_inliers` column of queries.csv) and
@@ -60,7 +60,7 @@ def evaluate(rows, orb_min, geometric_min, k, gap, threshold):
 
 def main():
     parser = argparse.ArgumentParser()
-    parser.add_argument("--threshold", type=float, default=0.643)
+    parser.add_argument("--threshold", type=float, default=0.644)  # loop_settings.h
     parser.add_argument("--gap", type=int, default=30)
     parser.add_argument("--label", default="")
     parser.add_argument("--bold", default="")

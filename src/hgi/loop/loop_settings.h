@@ -18,8 +18,11 @@ struct LoopSettings {
   static constexpr std::size_t kTemporalWindow = 17;   ///< stored frames (50 frames / 3)
   static constexpr double kStorageThreshold = 0.72;    ///< fused similarity to the last stored
   /// Thresholds with geometric verification on (the default): the lowest at which the pooled
-  /// precision of the training renders is at least 95% (docs/LOOPS.md, second round).
-  static constexpr double kHgiThreshold = 0.643;        ///< s_th on raw L1 scores
+  /// precision of the training renders is at least 95% (docs/LOOPS.md, second round). HGI's
+  /// since the sixth round: the highest pooled recall with every training render at
+  /// precision >= 95%, over seven training renders (0.643 let an approach frame 6.6 m before
+  /// the revisit of k07s2003 through; docs/LOOPS.md, sixth round).
+  static constexpr double kHgiThreshold = 0.644;        ///< s_th on raw L1 scores
   static constexpr double kGeometricThreshold = 0.648;  ///< F(d) of the geometric mode
   static constexpr double kSalientThreshold = 0.637;    ///< F(d) of the salient mode
   /// Verification defaults, fifth round (docs/LOOPS.md, "Fifth round"), chosen on the pooled
