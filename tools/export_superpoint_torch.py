@@ -364,6 +364,8 @@ def main():
     ap.add_argument("--finetune-images", nargs="*", default=[],
                     help="more images for the fine-tuning only (it always uses the "
                     "calibration images)")
+    ap.add_argument("--finetune-seed", type=int, default=FINETUNE.seed,
+                    help="seed of the crops and their order (default %(default)s)")
     ap.add_argument("--finetune-desc-weight", type=float, default=FINETUNE.desc_weight,
                     help="weight of the descriptor term (default %(default)s)")
     ap.add_argument("--check-image", help="image for the float check against OpenCV dnn "
@@ -387,7 +389,7 @@ def main():
 
     ft = argparse.Namespace(steps=args.finetune_steps, lr=args.finetune_lr,
                             batch=args.finetune_batch, crop=args.finetune_crop,
-                            desc_weight=args.finetune_desc_weight, seed=FINETUNE.seed,
+                            desc_weight=args.finetune_desc_weight, seed=args.finetune_seed,
                             images=[os.path.abspath(p) for p in args.finetune_images])
     qmodel = quantise(model, args.calibration, args.widths, args.float_layers, args.observer,
                       args.percentile, args.equalise, ft)
