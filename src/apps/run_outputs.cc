@@ -129,12 +129,12 @@ void WriteLoopCandidates(const std::string& path,
   const bool with_gt = !gt.empty() && source.groundTruthFrames().size() == source.size() &&
                        gt.poses.size() == source.size();
   out << "query_keyframe,matched_keyframe,query_frame,matched_frame,score,source,bow_matches,"
-         "failed_optimisations,sim3_inliers,projected_matches,correction_moved,keyframe_path,"
+         "bow_matches_covisibles,reference_frame,failed_optimisations,sim3_inliers,projected_matches,correction_moved,keyframe_path,"
          "scale,rotation_deg,covisible_verified,covisible_matches,outcome,ground_truth_distance_m\n";
   for (const auto& r : records) {
     out << r.query_keyframe << ',' << r.matched_keyframe << ',' << r.query_frame << ','
         << r.matched_frame << ',' << r.score << ',' << r.source << ',' << r.bow_matches << ','
-        << r.failed_optimisations << ',' << r.sim3_inliers << ',' << r.projected_matches << ','
+        << r.bow_matches_covisibles << ',' << r.reference_frame << ',' << r.failed_optimisations << ',' << r.sim3_inliers << ',' << r.projected_matches << ','
         << r.correction_m << ',' << r.travel << ',' << r.scale << ',' << r.rotation_deg << ','
         << r.covisible_verified << ',';
     for (std::size_t i = 0; i < r.covisible_matches.size(); ++i)
@@ -143,6 +143,28 @@ void WriteLoopCandidates(const std::string& path,
     if (with_gt && r.query_frame < gt.poses.size() && r.matched_frame < gt.poses.size())
       out << (gt.poses[r.query_frame].pose.translation() -
               gt.poses[r.matched_frame].pose.translation())
+                 .norm();
+    out << '\n';
+  }
+}
+
+// Per loop query, each keyframe sharing words with it and the stage of the ORB source that
+// dropped it, with the ground-truth distance of the pair when the sequence has one.
+void WriteLoopQueries(const std::string& path, const std::vector<slam::LoopQueryRecord>& records,
+                      io::FrameSource& source) {
+  std::ofstream out(path);
+  if (!out) throw InputError(path, "cannot write");
+  const auto& gt = source.groundTruth();
+  const bool with_gt = !gt.empty() && source.groundTruthFrames().size() == source.size() &&
+                       gt.poses.size() == source.size();
+  out << "query_keyframe,query_frame,keyframe,frame,shared_words,most_shared,score,min_score,"
+         "accumulated,stage,ground_truth_distance_m\n";
+  for (const auto& r : records) {
+    out << r.query_keyframe << ',' << r.query_frame << ',' << r.keyframe << ',' << r.frame << ','
+        << r.shared_words << ',' << r.most_shared << ',' << r.score << ',' << r.min_score << ','
+        << r.accumulated << ',' << r.stage << ',';
+    if (with_gt && r.query_frame < gt.poses.size() && r.frame < gt.poses.size())
+      out << (gt.poses[r.query_frame].pose.translation() - gt.poses[r.frame].pose.translation())
                  .norm();
     out << '\n';
   }
@@ -315,7 +337,11 @@ std::optional<AteReport> WriteRunOutputs(const std::string& dir, const slam::Sys
     timing["loop_global_ba_wall"] = ToJson(closing->globalBATiming().summary());
     WriteLoops(file("loops.csv"), loops, distances);
     WriteLoopCandidates(file("loop_candidates.csv"), closing->candidateRecords(), source);
+    const auto queries = closing->queryRecords();
+    if (!queries.empty()) WriteLoopQueries(file("loop_queries.csv"), queries, source);
+    else fs::remove(file("loop_queries.csv"), ec);
   } else {
+    fs::remove(file("loop_queries.csv"), ec);
     fs::remove(file("loops.csv"), ec);  // an earlier run's loops must not pass for this run's
     fs::remove(file("loop_candidates.csv"), ec);
   }
@@ -357,6 +383,7 @@ std::optional<AteReport> WriteRunOutputs(const std::string& dir, const slam::Sys
                   {"queries_with_candidates", c.with_candidates},
                   {"candidates", c.candidates},
                   {"rejected_few_bow_matches", c.few_bow_matches},
+                  {"rejected_near_query", c.near_query},
                   {"rejected_ransac", c.ransac_failed},
                   {"rejected_few_sim3_inliers", c.few_inliers},
                   {"rejected_few_projected_matches", c.few_projected},

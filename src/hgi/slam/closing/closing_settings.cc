@@ -11,6 +11,7 @@ OrbLoopSourceSettings OrbLoopSourceSettings::FromSettings(const io::Settings& s)
   o.consistency_threshold = s.getInt("LoopClosing.consistencyThreshold", o.consistency_threshold);
   o.min_common_words_ratio = static_cast<float>(
       s.getDouble("LoopClosing.minCommonWordsRatio", o.min_common_words_ratio));
+  o.record_queries = s.getBool("LoopClosing.recordQueries", o.record_queries);
   return o;
 }
 
@@ -18,6 +19,11 @@ LoopClosingSettings LoopClosingSettings::FromSettings(const io::Settings& s) {
   LoopClosingSettings o;
   o.orb = OrbLoopSourceSettings::FromSettings(s);
   o.min_bow_matches = s.getInt("LoopClosing.minBowMatches", o.min_bow_matches);
+  const int region = s.getInt("LoopClosing.bowCandidateCovisibles",
+                              static_cast<int>(o.bow_candidate_covisibles));
+  if (region < 0)
+    throw InputError(s.path(), "LoopClosing.bowCandidateCovisibles must not be negative");
+  o.bow_candidate_covisibles = static_cast<std::size_t>(region);
   o.min_sim3_inliers = s.getInt("LoopClosing.minSim3Inliers", o.min_sim3_inliers);
   o.min_projected_matches = s.getInt("LoopClosing.minProjectedMatches", o.min_projected_matches);
   o.max_correction_per_travel =

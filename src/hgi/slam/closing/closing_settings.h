@@ -17,6 +17,9 @@ struct OrbLoopSourceSettings {
   float min_accumulated_ratio = 0.75f;  ///< groups above 0.75 of the best accumulated score
   std::size_t group_covisibles = 10;    ///< GetBestCovisibilityKeyFrames(10) per candidate
   int consistency_threshold = 3;        ///< mnCovisibilityConsistencyTh: three keyframes in a row
+  /// Diagnostics, not ORB-SLAM2's: keep every query's word-sharing keyframes and the stage that
+  /// dropped each (loop_queries.csv; memory grows with queries x keyframes, so off by default).
+  bool record_queries = false;
 
   static OrbLoopSourceSettings FromSettings(const io::Settings& s);
 };
@@ -49,6 +52,11 @@ struct LoopClosingSettings {
   // Verification (LoopClosing::ComputeSim3).
   float bow_nn_ratio = 0.75f;        ///< ORBmatcher matcher(0.75, true)
   int min_bow_matches = 20;          ///< candidates with fewer BoW matches are discarded
+  /// The BoW matches are searched in the candidate and this many of its best covisible
+  /// keyframes, each point once, the Sim(3) solved against the keyframe with the most (ORB-SLAM3
+  /// DetectCommonRegionsFromBoW: nNumCovisibles = 10); min_bow_matches then counts the union.
+  /// 0: the candidate alone (ORB-SLAM2's ComputeSim3).
+  std::size_t bow_candidate_covisibles = 0;
   float sim3_search_radius = 7.5f;   ///< SearchBySim3(..., 7.5)
   double sim3_optimization_chi2 = 10.0;  ///< OptimizeSim3(..., th2 = 10)
   int sim3_optimization_iterations = 5;  ///< first pass; 10 more when outliers were dropped

@@ -8,6 +8,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "hgi/slam/closing/common_region.h"
 #include "hgi/slam/closing/covisible_verification.h"
 #include "hgi/slam/closing/essential_graph.h"
 #include "hgi/slam/closing/loop_global_ba.h"
@@ -31,9 +32,11 @@ PinholeProjection ProjectionOf(const KeyFrame& kf) {
 // The Sim(3) correspondences of the query's matches: its own point and the candidate's point
 // at each matched keypoint, in their cameras' frames. `slots` receives the query keypoint of
 // each correspondence.
+// With `observed_elsewhere`, matched points kf2 does not observe are kept too.
 std::vector<Sim3Match> Correspondences(const KeyFrame& kf1, const KeyFrame& kf2,
                                        const PointMatches& matches, double chi2,
-                                       std::vector<std::size_t>* slots) {
+                                       std::vector<std::size_t>* slots,
+                                       bool observed_elsewhere) {
   std::vector<Sim3Match> out;
   slots->clear();
   const std::shared_ptr<const KeyFrame> kf2_ptr = kf2.shared_from_this();
@@ -44,15 +47,26 @@ std::vector<Sim3Match> Correspondences(const KeyFrame& kf1, const KeyFrame& kf2,
     const auto& p1 = points1[i];
     if (!p1 || !p2 || p1->isBad() || p2->isBad()) continue;
     const int j = p2->indexIn(std::const_pointer_cast<KeyFrame>(kf2_ptr));
-    if (j < 0) continue;
     const cv::KeyPoint& k1 = kf1.keypoints[i];
-    const cv::KeyPoint& k2 = kf2.keypoints[static_cast<std::size_t>(j)];
-    const auto l1 = static_cast<std::size_t>(k1.octave), l2 = static_cast<std::size_t>(k2.octave);
+    const auto l1 = static_cast<std::size_t>(k1.octave);
     Sim3Match m;
     m.p1 = T1w * p1->position();
     m.p2 = T2w * p2->position();
     m.uv1 = {k1.pt.x, k1.pt.y};
-    m.uv2 = {k2.pt.x, k2.pt.y};
+    std::size_t l2 = 0;
+    if (j >= 0) {
+      const cv::KeyPoint& k2 = kf2.keypoints[static_cast<std::size_t>(j)];
+      l2 = static_cast<std::size_t>(k2.octave);
+      m.uv2 = {k2.pt.x, k2.pt.y};
+    } else {
+      // Matched in one of kf2's covisible keyframes (ORB-SLAM3's DetectCommonRegionsFromBoW):
+      // kf2 has no keypoint of it, so its side is the point's own projection (at the level the
+      // pyramid would see it at): there the similarity is measured against the point itself.
+      if (!observed_elsewhere || m.p2.z() <= 0) continue;
+      m.uv2 = kf2.camera->project(m.p2);
+      l2 = static_cast<std::size_t>(
+          p2->predictLevel(static_cast<float>(m.p2.norm()), *kf2.camera));
+    }
     m.max_error1 = chi2 * kf1.camera->level_sigma2[l1];
     m.max_error2 = chi2 * kf2.camera->level_sigma2[l2];
     m.information1 = kf1.camera->inv_level_sigma2[l1];
@@ -194,6 +208,7 @@ LoopVerification LoopClosing::verify(const std::shared_ptr<KeyFrame>& keyframe,
     std::size_t record = 0;  ///< index into `records`
   };
   std::vector<Trial> trials;
+  std::vector<std::shared_ptr<KeyFrame>> references;  ///< Sim(3) references other than candidates
   std::vector<LoopCandidateRecord> records;
   LoopVerificationCounts counts;
   for (const auto& c : candidates) {
@@ -210,12 +225,35 @@ LoopVerification LoopClosing::verify(const std::shared_ptr<KeyFrame>& keyframe,
     r.matched_frame = c.keyframe->frame_id;
     r.score = c.score;
     r.source = c.source;
-    for (const auto& p : t.matches) r.bow_matches += p != nullptr;
+    r.bow_matches = CountMatches(t.matches);
+    int gate = r.bow_matches;
+    if (settings_.bow_candidate_covisibles > 0) {
+      // ORB-SLAM3's DetectCommonRegionsFromBoW: the candidate's best covisible keyframes are
+      // matched too, each point once, and the keyframe with the most matches is the reference
+      // of the Sim(3).
+      CommonRegion region = SearchCommonRegion(
+          *keyframe, c.keyframe, std::move(t.matches), settings_.bow_candidate_covisibles,
+          settings_.bow_nn_ratio, place_, matcher_);
+      t.kf = region.reference;
+      t.matches = std::move(region.matches);
+      r.bow_matches_covisibles = gate = region.count;
+      if (region.near_query) {
+        ++counts.near_query;
+        r.outcome = "near_query";
+        records.push_back(std::move(r));
+        continue;
+      }
+      if (t.kf != c.keyframe) {
+        t.kf->setNotErase();
+        references.push_back(t.kf);
+      }
+    }
+    r.reference_frame = t.kf->frame_id;
     spdlog::debug("loop candidate for keyframe {} (frame {}): keyframe {} (frame {}), score {:.4f}, "
-                  "{} BoW matches",
+                  "{} BoW matches, {} with its covisible keyframes",
                   keyframe->id, keyframe->frame_id, c.keyframe->id, c.keyframe->frame_id, c.score,
-                  r.bow_matches);
-    if (r.bow_matches < settings_.min_bow_matches) {
+                  r.bow_matches, r.bow_matches_covisibles);
+    if (gate < settings_.min_bow_matches) {
       ++counts.few_bow_matches;
       r.outcome = "few_bow_matches";
       records.push_back(std::move(r));
@@ -224,8 +262,9 @@ LoopVerification LoopClosing::verify(const std::shared_ptr<KeyFrame>& keyframe,
     r.outcome = "not_tried";
     t.record = records.size();
     records.push_back(std::move(r));
-    const auto corr = Correspondences(*keyframe, *c.keyframe, t.matches, settings_.ransac.chi2, &t.slots);
-    t.ransac = std::make_unique<Sim3Ransac>(corr, ProjectionOf(*keyframe), ProjectionOf(*c.keyframe),
+    const auto corr = Correspondences(*keyframe, *t.kf, t.matches, settings_.ransac.chi2, &t.slots,
+                                      t.kf != c.keyframe || settings_.bow_candidate_covisibles > 0);
+    t.ransac = std::make_unique<Sim3Ransac>(corr, ProjectionOf(*keyframe), ProjectionOf(*t.kf),
                                             settings_.ransac,
                                             static_cast<std::uint32_t>(keyframe->id));
     trials.push_back(std::move(t));
@@ -260,7 +299,8 @@ LoopVerification LoopClosing::verify(const std::shared_ptr<KeyFrame>& keyframe,
         if (inliers[m]) matches[t.slots[m]] = t.matches[t.slots[m]];
       SearchBySim3(*keyframe, *t.kf, &matches, *S12, settings_.sim3_search_radius, matcher_);
       std::vector<std::size_t> slots;
-      const auto corr = Correspondences(*keyframe, *t.kf, matches, settings_.ransac.chi2, &slots);
+      const auto corr = Correspondences(*keyframe, *t.kf, matches, settings_.ransac.chi2, &slots,
+                                        settings_.bow_candidate_covisibles > 0);
       geometry::Sim3 S = *S12;
       std::vector<bool> kept(corr.size(), true);
       const int n = OptimizeSim3(corr, ProjectionOf(*keyframe), ProjectionOf(*t.kf), &S, &kept,
@@ -292,10 +332,13 @@ LoopVerification LoopClosing::verify(const std::shared_ptr<KeyFrame>& keyframe,
   const auto release = [&](const std::shared_ptr<KeyFrame>& keep) {
     for (const auto& c : candidates)
       if (c.keyframe && c.keyframe != keep) c.keyframe->setErase(map_);
+    for (const auto& kf : references)
+      if (kf != keep) kf->setErase(map_);
   };
   const auto publish = [&] {
     std::lock_guard lock(records_mutex_);
     counts_.few_bow_matches += counts.few_bow_matches;
+    counts_.near_query += counts.near_query;
     counts_.ransac_failed += counts.ransac_failed;
     counts_.few_inliers += counts.few_inliers;
     for (auto& r : records) candidate_records_.push_back(std::move(r));

@@ -58,7 +58,10 @@ struct LoopCandidateRecord {
   std::uint64_t query_frame = 0, matched_frame = 0;
   double score = 0;
   std::string source;
-  int bow_matches = 0;
+  int bow_matches = 0;             ///< with the candidate alone
+  /// With the candidate's covisible keyframes (LoopClosing.bowCandidateCovisibles; -1: off).
+  int bow_matches_covisibles = -1;
+  std::uint64_t reference_frame = 0;  ///< the keyframe the Sim(3) was solved against
   int failed_optimisations = 0;  ///< RANSAC hypotheses with too few inliers after OptimizeSim3
   // From here on only for the candidate whose similarity was verified (-1 / 0 otherwise).
   int sim3_inliers = -1;
@@ -67,7 +70,8 @@ struct LoopCandidateRecord {
   double rotation_deg = 0;               ///< rotation the correction applies to the query
   std::vector<int> covisible_matches;    ///< per covisible keyframe of the query
   int covisible_verified = 0;
-  /// few_bow_matches, ransac_failed, not_tried (another candidate verified first),
+  /// few_bow_matches, near_query (the candidate's region holds a neighbour of the query),
+  /// ransac_failed, not_tried (another candidate verified first),
   /// few_projected, implausible, not_in_covisibles or accepted.
   std::string outcome;
 };
@@ -78,6 +82,7 @@ struct LoopVerificationCounts {
   int few_bow_matches = 0, ransac_failed = 0, few_inliers = 0, few_projected = 0, accepted = 0;
   int implausible = 0;  ///< correction too large for the path travelled
   int not_in_covisibles = 0;  ///< too few of the query's covisible keyframes see the loop
+  int near_query = 0;  ///< the candidate's covisible region holds a neighbour of the query
 };
 
 /// What verifying one keyframe's candidates found.
@@ -125,6 +130,8 @@ class LoopClosing {
   std::string sourceName() const { return source_->name(); }
   std::vector<LoopRecord> loops() const;
   std::vector<LoopCandidateRecord> candidateRecords() const;
+  /// The candidate source's per-query records (LoopClosing.recordQueries; empty otherwise).
+  std::vector<LoopQueryRecord> queryRecords() const { return source_->queryRecords(); }
   LoopVerificationCounts counts() const;
   int globalBAsFinished() const { return gba_finished_; }
   int globalBAsInterrupted() const { return gba_interrupted_; }

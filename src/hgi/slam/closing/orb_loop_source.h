@@ -5,6 +5,7 @@
 // grouped with their covisible neighbours by accumulated score; a candidate is handed on only
 // when its group was consistent with candidate groups of the previous keyframes three times.
 
+#include <mutex>
 #include <set>
 #include <vector>
 
@@ -23,8 +24,12 @@ class OrbLoopSource : public LoopCandidateSource {
   /// Drops the consistent groups: their keyframe ids belong to the old map.
   void reset() override { groups_.clear(); }
 
-  /// Candidates before the consistency check (DetectLoopCandidates), for tests.
-  std::vector<LoopCandidate> rawCandidates(const std::shared_ptr<KeyFrame>& keyframe) const;
+  /// Candidates before the consistency check (DetectLoopCandidates), for tests. `trace`, when
+  /// given, receives every keyframe sharing words with the query and where it dropped out.
+  std::vector<LoopCandidate> rawCandidates(const std::shared_ptr<KeyFrame>& keyframe,
+                                           std::vector<LoopQueryRecord>* trace = nullptr) const;
+  /// With OrbLoopSourceSettings::record_queries.
+  std::vector<LoopQueryRecord> queryRecords() const override;
 
  private:
   struct ConsistentGroup {
@@ -35,6 +40,8 @@ class OrbLoopSource : public LoopCandidateSource {
   const BowPlaceRecognizer& place_;
   OrbLoopSourceSettings settings_;
   std::vector<ConsistentGroup> groups_;  ///< mvConsistentGroups
+  mutable std::mutex records_mutex_;
+  std::vector<LoopQueryRecord> records_;
 };
 
 }  // namespace hgi::slam

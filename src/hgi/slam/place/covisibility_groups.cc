@@ -10,7 +10,8 @@ namespace hgi::slam {
 std::vector<CovisibilityGroup> RankCovisibilityGroups(
     const std::vector<std::shared_ptr<KeyFrame>>& members,
     const std::unordered_map<std::uint64_t, double>& score_of, std::size_t covisibles,
-    double min_accumulated_ratio) {
+    double min_accumulated_ratio, std::vector<double>* member_accumulated,
+    double* best_accumulated_out) {
   std::vector<CovisibilityGroup> groups;
   double best_accumulated = 0;
   for (const auto& kf : members) {
@@ -26,8 +27,10 @@ std::vector<CovisibilityGroup> RankCovisibilityGroups(
       }
     }
     best_accumulated = std::max(best_accumulated, g.accumulated);
+    if (member_accumulated) member_accumulated->push_back(g.accumulated);
     groups.push_back(g);
   }
+  if (best_accumulated_out) *best_accumulated_out = best_accumulated;
   std::sort(groups.begin(), groups.end(),
             [](const CovisibilityGroup& a, const CovisibilityGroup& b) {
               return a.accumulated != b.accumulated ? a.accumulated > b.accumulated

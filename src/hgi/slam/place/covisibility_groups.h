@@ -22,10 +22,12 @@ struct CovisibilityGroup {
 /// Groups of `members` (each scored in `score_of`, which may hold more keyframes that count only
 /// as neighbours), with their `covisibles` best covisible keyframes. Returns the groups whose
 /// accumulated score exceeds `min_accumulated_ratio` of the best, best first (ties: lower
-/// keyframe id), each representative once.
+/// keyframe id), each representative once. `member_accumulated`, when given, receives each
+/// member's group score (in the order of `members`) and `best_accumulated` the best of them.
 std::vector<CovisibilityGroup> RankCovisibilityGroups(
     const std::vector<std::shared_ptr<KeyFrame>>& members,
     const std::unordered_map<std::uint64_t, double>& score_of, std::size_t covisibles,
-    double min_accumulated_ratio);
+    double min_accumulated_ratio, std::vector<double>* member_accumulated = nullptr,
+    double* best_accumulated_out = nullptr);
 
 }  // namespace hgi::slam

@@ -1,0 +1,185 @@
+#include <gtest/gtest.h>
+
+#include <random>
+#include <set>
+#include <tuple>
+
+#include "hgi/slam/closing/common_region.h"
+#include "hgi/slam/data/frame.h"
+#include "hgi/slam/data/keyframe.h"
+#include "hgi/slam/data/map.h"
+#include "hgi/slam/data/map_point.h"
+#include "hgi/slam/place/descriptor_place_recognizer.h"
+#include "hgi/slam/testing/box_world.h"
+
+namespace hgi::slam {
+namespace {
+
+std::shared_ptr<const CameraGeometry> Camera() {
+  static const feature::OrbExtractor extractor;
+  return CameraGeometry::Create(testing::TestCamera(), extractor);
+}
+
+using Descriptors = std::vector<cv::Mat>;  // one 1x32 row per scene point
+
+Descriptors RandomDescriptors(std::size_t n, std::mt19937& rng) {
+  std::uniform_int_distribution<int> byte(0, 255);
+  Descriptors out;
+  for (std::size_t i = 0; i < n; ++i) {
+    cv::Mat d(1, 32, CV_8U);
+    for (int b = 0; b < 32; ++b) d.at<std::uint8_t>(0, b) = static_cast<std::uint8_t>(byte(rng));
+    out.push_back(d);
+  }
+  return out;
+}
+
+// The same texture seen again: `bits` random bits of each descriptor flipped.
+Descriptors Flipped(const Descriptors& in, int bits, std::mt19937& rng) {
+  std::uniform_int_distribution<int> bit(0, 255);
+  Descriptors out;
+  for (const auto& d : in) {
+    cv::Mat c = d.clone();
+    for (int k = 0; k < bits; ++k) {
+      const int b = bit(rng);
+      c.at<std::uint8_t>(0, b / 8) ^= static_cast<std::uint8_t>(1 << (b % 8));
+    }
+    out.push_back(c);
+  }
+  return out;
+}
+
+// A keyframe at T_cw with one keypoint at the projection of each scene point, carrying the
+// given descriptor.
+std::shared_ptr<KeyFrame> Observe(Map& map, const std::vector<Eigen::Vector3d>& points,
+                                  const Descriptors& descriptors, const geometry::SE3& T_cw) {
+  const auto cam = Camera();
+  feature::OrbFeatures f;
+  f.descriptors = cv::Mat(static_cast<int>(points.size()), 32, CV_8U);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector2d px = cam->project(T_cw * points[i]);
+    f.keypoints.emplace_back(cv::Point2f(static_cast<float>(px.x()), static_cast<float>(px.y())),
+                             31.0f, 0.f, 0.f, 0);
+    descriptors[i].copyTo(f.descriptors.row(static_cast<int>(i)));
+  }
+  Frame frame(map.newKeyFrameId(), 0, f, cam);
+  frame.T_cw = T_cw;
+  auto kf = std::make_shared<KeyFrame>(frame.id, frame);
+  map.addKeyFrame(kf);
+  return kf;
+}
+
+// Map points at `points`, observed by every keyframe of `kfs` at the same keypoint index.
+std::vector<std::shared_ptr<MapPoint>> Triangulated(Map& map,
+                                                    const std::vector<Eigen::Vector3d>& points,
+                                                    const std::vector<std::shared_ptr<KeyFrame>>& kfs) {
+  std::vector<std::shared_ptr<MapPoint>> out;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    auto p = std::make_shared<MapPoint>(map.newMapPointId(), points[i], kfs.front());
+    for (const auto& kf : kfs) {
+      kf->addMapPoint(p, i);
+      p->addObservation(kf, i);
+    }
+    p->computeDistinctiveDescriptor();
+    p->updateNormalAndDepth();
+    map.addMapPoint(p);
+    out.push_back(p);
+  }
+  for (const auto& kf : kfs) kf->updateConnections();
+  return out;
+}
+
+std::vector<Eigen::Vector3d> Slice(const std::vector<Eigen::Vector3d>& v, std::size_t from,
+                                   std::size_t to) {
+  return {v.begin() + static_cast<std::ptrdiff_t>(from), v.begin() + static_cast<std::ptrdiff_t>(to)};
+}
+Descriptors Slice(const Descriptors& v, std::size_t from, std::size_t to) {
+  return {v.begin() + static_cast<std::ptrdiff_t>(from), v.begin() + static_cast<std::ptrdiff_t>(to)};
+}
+
+// A first pass of three keyframes A, B, C along a street of 90 points: A sees points 0-39, B
+// 25-64, C 50-89 (A-B and B-C covisible through 15 points each). The revisiting query sees
+// points 30-69, with the same texture a few bits off, through map points of its own (made
+// with a second keyframe of its pass): the place the query sees is spread over the first pass.
+struct SpreadRevisit {
+  Map map;
+  std::shared_ptr<KeyFrame> a, b, c, query, query_neighbour;
+};
+
+void MakeSpreadRevisit(SpreadRevisit& r) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> x(-3, 3), y(-1.5, 1.5), z(8, 16);
+  std::vector<Eigen::Vector3d> points;
+  for (int i = 0; i < 90; ++i) points.emplace_back(x(rng), y(rng), z(rng));
+  const Descriptors texture = RandomDescriptors(points.size(), rng);
+  const geometry::SE3 pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero());
+  const auto keyframe_of = [&](std::size_t from, std::size_t to) {
+    auto kf = Observe(r.map, Slice(points, from, to), Slice(texture, from, to), pose);
+    return kf;
+  };
+  r.a = keyframe_of(0, 40);
+  r.b = keyframe_of(25, 65);
+  r.c = keyframe_of(50, 90);
+  // One map point per scene point, observed by each keyframe that sees it.
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    auto p = std::make_shared<MapPoint>(r.map.newMapPointId(), points[i], i < 40 ? r.a : r.b);
+    for (const auto& [kf, from, to] : {std::tuple{r.a, 0u, 40u}, std::tuple{r.b, 25u, 65u},
+                                       std::tuple{r.c, 50u, 90u}}) {
+      if (i < from || i >= to) continue;
+      kf->addMapPoint(p, i - from);
+      p->addObservation(kf, i - from);
+    }
+    p->computeDistinctiveDescriptor();
+    p->updateNormalAndDepth();
+    r.map.addMapPoint(p);
+  }
+  for (const auto& kf : {r.a, r.b, r.c}) kf->updateConnections();
+  const auto seen = Slice(points, 30, 70);
+  r.query = Observe(r.map, seen, Flipped(Slice(texture, 30, 70), 8, rng), pose);
+  r.query_neighbour = Observe(r.map, seen, Flipped(Slice(texture, 30, 70), 8, rng), pose);
+  Triangulated(r.map, seen, {r.query, r.query_neighbour});
+}
+
+TEST(CommonRegion, MatchesTheCandidatesCovisibleKeyFramesEachPointOnce) {
+  SpreadRevisit r;
+  MakeSpreadRevisit(r);
+  const DescriptorPlaceRecognizer place;
+  const MatcherSettings matcher;
+  PointMatches alone = SearchKeyFrames(*r.query, *r.a, {}, 0.75f, true, matcher);
+  // A alone shares points 30-39: under ORB-SLAM2's 20 BoW matches.
+  EXPECT_EQ(CountMatches(alone), 10);
+  const CommonRegion region = SearchCommonRegion(*r.query, r.a, alone, 10, 0.75f, place, matcher);
+  // A and its covisible B (C is B's neighbour, not A's): points 30-64 once each.
+  EXPECT_EQ(region.count, 35);
+  EXPECT_EQ(region.reference, r.b);  // B has the most matches of its own (35)
+  EXPECT_FALSE(region.near_query);
+  std::set<const MapPoint*> distinct;
+  for (const auto& p : region.matches)
+    if (p) distinct.insert(p.get());
+  EXPECT_EQ(distinct.size(), 35u);
+  // With no covisible keyframe searched the region is the candidate alone.
+  const CommonRegion none = SearchCommonRegion(*r.query, r.a, alone, 0, 0.75f, place, matcher);
+  EXPECT_EQ(none.count, 10);
+  EXPECT_EQ(none.reference, r.a);
+}
+
+TEST(CommonRegion, ARegionHoldingANeighbourOfTheQueryIsFlagged) {
+  SpreadRevisit r;
+  MakeSpreadRevisit(r);
+  // The query's pass now also observes points of B: B becomes covisible with the query.
+  const auto points_b = r.b->mapPoints();
+  for (std::size_t i = 0; i < 20; ++i) {
+    r.query_neighbour->addMapPoint(points_b[i], i);
+    points_b[i]->addObservation(r.query_neighbour, i);
+  }
+  for (const auto& kf : {r.b, r.query_neighbour, r.query}) kf->updateConnections();
+  const DescriptorPlaceRecognizer place;
+  const MatcherSettings matcher;
+  // The query itself is not covisible with B; its neighbour is, and B is in A's region.
+  const CommonRegion region = SearchCommonRegion(
+      *r.query_neighbour, r.a, SearchKeyFrames(*r.query_neighbour, *r.a, {}, 0.75f, true, matcher),
+      10, 0.75f, place, matcher);
+  EXPECT_TRUE(region.near_query);
+}
+
+}  // namespace
+}  // namespace hgi::slam
