@@ -129,12 +129,12 @@ void WriteLoopCandidates(const std::string& path,
   const bool with_gt = !gt.empty() && source.groundTruthFrames().size() == source.size() &&
                        gt.poses.size() == source.size();
   out << "query_keyframe,matched_keyframe,query_frame,matched_frame,score,source,bow_matches,"
-         "bow_matches_covisibles,reference_frame,failed_optimisations,sim3_inliers,projected_matches,correction_moved,keyframe_path,"
+         "bow_matches_covisibles,reference_frame,guided_matches,failed_optimisations,sim3_inliers,projected_matches,correction_moved,keyframe_path,"
          "scale,rotation_deg,covisible_verified,covisible_matches,outcome,ground_truth_distance_m\n";
   for (const auto& r : records) {
     out << r.query_keyframe << ',' << r.matched_keyframe << ',' << r.query_frame << ','
         << r.matched_frame << ',' << r.score << ',' << r.source << ',' << r.bow_matches << ','
-        << r.bow_matches_covisibles << ',' << r.reference_frame << ',' << r.failed_optimisations << ',' << r.sim3_inliers << ',' << r.projected_matches << ','
+        << r.bow_matches_covisibles << ',' << r.reference_frame << ',' << r.guided_matches << ',' << r.failed_optimisations << ',' << r.sim3_inliers << ',' << r.projected_matches << ','
         << r.correction_m << ',' << r.travel << ',' << r.scale << ',' << r.rotation_deg << ','
         << r.covisible_verified << ',';
     for (std::size_t i = 0; i < r.covisible_matches.size(); ++i)
@@ -384,6 +384,7 @@ std::optional<AteReport> WriteRunOutputs(const std::string& dir, const slam::Sys
                   {"candidates", c.candidates},
                   {"rejected_few_bow_matches", c.few_bow_matches},
                   {"rejected_near_query", c.near_query},
+                  {"rejected_few_guided_matches", c.few_guided},
                   {"rejected_ransac", c.ransac_failed},
                   {"rejected_few_sim3_inliers", c.few_inliers},
                   {"rejected_few_projected_matches", c.few_projected},

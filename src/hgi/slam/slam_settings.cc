@@ -49,6 +49,7 @@ SlamSettings SlamSettings::withSearchRadiiScaled(double factor) const {
   s.mapping.fusion_radius *= f;
   s.loop_closing.sim3_search_radius *= f;
   s.loop_closing.projection_radius *= f;
+  s.loop_closing.region_guided_radius *= f;
   s.loop_closing.fuse_radius *= f;
   s.loop_closing.covisible.radius *= f;
   return s;

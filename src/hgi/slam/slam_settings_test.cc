@@ -59,5 +59,16 @@ TEST(SlamSettings, SearchWindowsGrowWithTheEnlargement) {
   EXPECT_FLOAT_EQ(t.mapping.triangulation_chi2, s.mapping.triangulation_chi2);
 }
 
+TEST(SlamSettings, LoopClosingBowRegionAndQueryRecordsAreSettings) {
+  const auto s = SlamSettings::FromSettings(io::Settings::FromString(
+      "%YAML:1.0\nLoopClosing.bowCandidateCovisibles: 10\nLoopClosing.recordQueries: 1\n"));
+  EXPECT_EQ(s.loop_closing.bow_candidate_covisibles, 10u);  // ORB-SLAM3's nNumCovisibles
+  EXPECT_TRUE(s.loop_closing.orb.record_queries);
+  EXPECT_FALSE(SlamSettings{}.loop_closing.orb.record_queries);
+  EXPECT_THROW(SlamSettings::FromSettings(io::Settings::FromString(
+                   "%YAML:1.0\nLoopClosing.bowCandidateCovisibles: -1\n")),
+               InputError);
+}
+
 }  // namespace
 }  // namespace hgi::slam

@@ -24,6 +24,10 @@ LoopClosingSettings LoopClosingSettings::FromSettings(const io::Settings& s) {
   if (region < 0)
     throw InputError(s.path(), "LoopClosing.bowCandidateCovisibles must not be negative");
   o.bow_candidate_covisibles = static_cast<std::size_t>(region);
+  o.region_ransac_min_inliers =
+      s.getInt("LoopClosing.regionRansacMinInliers", o.region_ransac_min_inliers);
+  o.region_min_guided_matches =
+      s.getInt("LoopClosing.regionMinGuidedMatches", o.region_min_guided_matches);
   o.min_sim3_inliers = s.getInt("LoopClosing.minSim3Inliers", o.min_sim3_inliers);
   o.min_projected_matches = s.getInt("LoopClosing.minProjectedMatches", o.min_projected_matches);
   o.max_correction_per_travel =

@@ -57,6 +57,12 @@ struct LoopClosingSettings {
   /// DetectCommonRegionsFromBoW: nNumCovisibles = 10); min_bow_matches then counts the union.
   /// 0: the candidate alone (ORB-SLAM2's ComputeSim3).
   std::size_t bow_candidate_covisibles = 0;
+  // With the region (bow_candidate_covisibles > 0), ORB-SLAM3's DetectCommonRegionsFromBoW:
+  int region_ransac_min_inliers = 15;  ///< SetRansacParameters(0.99, nBoWInliers = 15, 300)
+  /// The region's points projected with the RANSAC similarity: SearchByProjection(..., 8, 1.5)
+  /// (ours within TH_LOW, where ORB-SLAM3 allows 1.5 TH_LOW, so no looser).
+  float region_guided_radius = 8.0f;
+  int region_min_guided_matches = 50;  ///< nProjMatches = 50 before OptimizeSim3
   float sim3_search_radius = 7.5f;   ///< SearchBySim3(..., 7.5)
   double sim3_optimization_chi2 = 10.0;  ///< OptimizeSim3(..., th2 = 10)
   int sim3_optimization_iterations = 5;  ///< first pass; 10 more when outliers were dropped

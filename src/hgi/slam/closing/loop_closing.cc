@@ -1,5 +1,6 @@
 #include "hgi/slam/closing/loop_closing.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <mutex>
@@ -74,6 +75,19 @@ std::vector<Sim3Match> Correspondences(const KeyFrame& kf1, const KeyFrame& kf2,
     out.push_back(m);
     slots->push_back(i);
   }
+  return out;
+}
+
+// The map points of a keyframe and its best covisible keyframes, each once.
+std::vector<std::shared_ptr<MapPoint>> RegionPoints(const std::shared_ptr<KeyFrame>& kf,
+                                                    std::size_t covisibles) {
+  auto region = kf->bestCovisibles(covisibles);
+  region.push_back(kf);
+  std::unordered_set<std::uint64_t> seen;
+  std::vector<std::shared_ptr<MapPoint>> out;
+  for (const auto& k : region)
+    for (const auto& p : k->mapPoints())
+      if (p && !p->isBad() && seen.insert(p->id).second) out.push_back(p);
   return out;
 }
 
@@ -207,6 +221,7 @@ LoopVerification LoopClosing::verify(const std::shared_ptr<KeyFrame>& keyframe,
     std::unique_ptr<Sim3Ransac> ransac;
     std::size_t record = 0;  ///< index into `records`
   };
+  const bool region_mode = settings_.bow_candidate_covisibles > 0;
   std::vector<Trial> trials;
   std::vector<std::shared_ptr<KeyFrame>> references;  ///< Sim(3) references other than candidates
   std::vector<LoopCandidateRecord> records;
@@ -227,7 +242,7 @@ LoopVerification LoopClosing::verify(const std::shared_ptr<KeyFrame>& keyframe,
     r.source = c.source;
     r.bow_matches = CountMatches(t.matches);
     int gate = r.bow_matches;
-    if (settings_.bow_candidate_covisibles > 0) {
+    if (region_mode) {
       // ORB-SLAM3's DetectCommonRegionsFromBoW: the candidate's best covisible keyframes are
       // matched too, each point once, and the keyframe with the most matches is the reference
       // of the Sim(3).
@@ -262,11 +277,12 @@ LoopVerification LoopClosing::verify(const std::shared_ptr<KeyFrame>& keyframe,
     r.outcome = "not_tried";
     t.record = records.size();
     records.push_back(std::move(r));
-    const auto corr = Correspondences(*keyframe, *t.kf, t.matches, settings_.ransac.chi2, &t.slots,
-                                      t.kf != c.keyframe || settings_.bow_candidate_covisibles > 0);
+    const auto corr =
+        Correspondences(*keyframe, *t.kf, t.matches, settings_.ransac.chi2, &t.slots, region_mode);
+    Sim3RansacSettings ransac = settings_.ransac;
+    if (region_mode) ransac.min_inliers = settings_.region_ransac_min_inliers;
     t.ransac = std::make_unique<Sim3Ransac>(corr, ProjectionOf(*keyframe), ProjectionOf(*t.kf),
-                                            settings_.ransac,
-                                            static_cast<std::uint32_t>(keyframe->id));
+                                            ransac, static_cast<std::uint32_t>(keyframe->id));
     trials.push_back(std::move(t));
   }
   // Round-robin RANSAC over the candidates until one gives a verified similarity.
@@ -297,10 +313,31 @@ LoopVerification LoopClosing::verify(const std::shared_ptr<KeyFrame>& keyframe,
       const auto& inliers = t.ransac->inliers();
       for (std::size_t m = 0; m < t.slots.size(); ++m)
         if (inliers[m]) matches[t.slots[m]] = t.matches[t.slots[m]];
-      SearchBySim3(*keyframe, *t.kf, &matches, *S12, settings_.sim3_search_radius, matcher_);
+      if (region_mode) {
+        // ORB-SLAM3's guided matching: the region's points (the reference and its covisible
+        // keyframes) projected into the query with the RANSAC similarity.
+        SearchByProjectionSim3(*keyframe, *S12 * geometry::Sim3(t.kf->pose()),
+                               RegionPoints(t.kf, settings_.bow_candidate_covisibles), &matches,
+                               settings_.region_guided_radius, matcher_);
+        const int guided = CountMatches(matches);
+        auto& record = records[t.record];
+        record.guided_matches = std::max(record.guided_matches, guided);
+        if (guided < settings_.region_min_guided_matches) {
+          ++counts.few_guided;
+          ++record.failed_optimisations;
+          if (t.ransac->exhausted()) {
+            open[k] = false;
+            --remaining;
+            record.outcome = "few_guided";
+          }
+          continue;
+        }
+      } else {
+        SearchBySim3(*keyframe, *t.kf, &matches, *S12, settings_.sim3_search_radius, matcher_);
+      }
       std::vector<std::size_t> slots;
       const auto corr = Correspondences(*keyframe, *t.kf, matches, settings_.ransac.chi2, &slots,
-                                        settings_.bow_candidate_covisibles > 0);
+                                        region_mode);
       geometry::Sim3 S = *S12;
       std::vector<bool> kept(corr.size(), true);
       const int n = OptimizeSim3(corr, ProjectionOf(*keyframe), ProjectionOf(*t.kf), &S, &kept,
@@ -339,6 +376,7 @@ LoopVerification LoopClosing::verify(const std::shared_ptr<KeyFrame>& keyframe,
     std::lock_guard lock(records_mutex_);
     counts_.few_bow_matches += counts.few_bow_matches;
     counts_.near_query += counts.near_query;
+    counts_.few_guided += counts.few_guided;
     counts_.ransac_failed += counts.ransac_failed;
     counts_.few_inliers += counts.few_inliers;
     for (auto& r : records) candidate_records_.push_back(std::move(r));

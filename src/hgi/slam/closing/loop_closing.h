@@ -62,6 +62,7 @@ struct LoopCandidateRecord {
   /// With the candidate's covisible keyframes (LoopClosing.bowCandidateCovisibles; -1: off).
   int bow_matches_covisibles = -1;
   std::uint64_t reference_frame = 0;  ///< the keyframe the Sim(3) was solved against
+  int guided_matches = -1;  ///< most matches after the region's guided projection (-1: none)
   int failed_optimisations = 0;  ///< RANSAC hypotheses with too few inliers after OptimizeSim3
   // From here on only for the candidate whose similarity was verified (-1 / 0 otherwise).
   int sim3_inliers = -1;
@@ -71,7 +72,7 @@ struct LoopCandidateRecord {
   std::vector<int> covisible_matches;    ///< per covisible keyframe of the query
   int covisible_verified = 0;
   /// few_bow_matches, near_query (the candidate's region holds a neighbour of the query),
-  /// ransac_failed, not_tried (another candidate verified first),
+  /// ransac_failed, few_guided (no hypothesis reached the guided matches), not_tried (another candidate verified first),
   /// few_projected, implausible, not_in_covisibles or accepted.
   std::string outcome;
 };
@@ -83,6 +84,7 @@ struct LoopVerificationCounts {
   int implausible = 0;  ///< correction too large for the path travelled
   int not_in_covisibles = 0;  ///< too few of the query's covisible keyframes see the loop
   int near_query = 0;  ///< the candidate's covisible region holds a neighbour of the query
+  int few_guided = 0;  ///< RANSAC hypotheses with too few matches after the guided projection
 };
 
 /// What verifying one keyframe's candidates found.

@@ -195,5 +195,52 @@ TEST(LoopClosing, VerificationRejectsACandidateFromAnotherPlace) {
   EXPECT_FALSE(v.accepted);
 }
 
+// ORB-SLAM3's bag-of-words region (the candidate's covisible keyframes in the BoW matching,
+// 15 RANSAC inliers, the guided projection) over the closed run's map: the loop's own pair is
+// now one covisible neighbourhood, which the region check drops (ORB-SLAM3's bAbortByNearKF),
+// and the most similar keyframe from another place is still rejected.
+TEST(LoopClosing, VerificationWithTheBowRegionRejectsNeighboursAndAnotherPlace) {
+  LoopRun& r = ClosedLoopRun();
+  const auto loops = r.system->loopClosing()->loops();
+  ASSERT_GE(loops.size(), 1u);
+  std::shared_ptr<KeyFrame> query, matched;
+  std::vector<std::shared_ptr<KeyFrame>> keyframes;
+  for (const auto& kf : r.system->map().keyFrames()) {
+    if (kf->isBad()) continue;
+    keyframes.push_back(kf);
+    if (kf->id == loops.front().query_keyframe) query = kf;
+    if (kf->id == loops.front().matched_keyframe) matched = kf;
+  }
+  ASSERT_TRUE(query && matched);
+  auto place = std::make_unique<BowPlaceRecognizer>(TestVocabulary(), TestBowSettings());
+  for (const auto& kf : keyframes) place->add(kf);
+  LoopClosingSettings settings;
+  settings.bow_candidate_covisibles = 10;  // ORB-SLAM3's nNumCovisibles
+  LoopClosing closing(settings, MatcherSettings{}, BundleAdjustmentSettings{}, r.system->map(),
+                      *place, r.system->localMapping(), std::make_unique<OrbLoopSource>(*place));
+  EXPECT_FALSE(closing.verify(query, {{matched, 1.0}}).accepted);
+  auto records = closing.candidateRecords();
+  ASSERT_EQ(records.size(), 1u);
+  EXPECT_EQ(records[0].outcome, "near_query");
+  EXPECT_GE(records[0].bow_matches_covisibles, records[0].bow_matches);
+  // A different place: the most similar keyframe more than 30 m from a first-lap query.
+  const auto other_query = keyframes[keyframes.size() / 3];
+  std::shared_ptr<KeyFrame> candidate;
+  double best_score = -1;
+  for (const auto& kf : keyframes) {
+    const double d = (TruePosition(r, *kf) - TruePosition(r, *other_query)).norm();
+    const double s = place->score(*other_query, *kf);
+    if (d > 30.0 && s > best_score) best_score = s, candidate = kf;
+  }
+  ASSERT_TRUE(candidate);
+  EXPECT_FALSE(closing.verify(other_query, {{candidate, best_score}}).accepted);
+  records = closing.candidateRecords();
+  ASSERT_EQ(records.size(), 2u);
+  std::printf("another place: %d BoW matches alone, %d with the region, %d guided: %s\n",
+              records[1].bow_matches, records[1].bow_matches_covisibles,
+              records[1].guided_matches, records[1].outcome.c_str());
+  EXPECT_GE(records[1].bow_matches_covisibles, records[1].bow_matches);
+}
+
 }  // namespace
 }  // namespace hgi::slam
