@@ -129,12 +129,14 @@ void WriteLoopCandidates(const std::string& path,
   const bool with_gt = !gt.empty() && source.groundTruthFrames().size() == source.size() &&
                        gt.poses.size() == source.size();
   out << "query_keyframe,matched_keyframe,query_frame,matched_frame,score,source,bow_matches,"
-         "bow_matches_covisibles,reference_frame,guided_matches,failed_optimisations,sim3_inliers,projected_matches,correction_moved,keyframe_path,"
+         "bow_matches_covisibles,reference_frame,guided_matches,failed_optimisations,sim3_inliers,"
+         "projected_matches,correction_moved,keyframe_path,"
          "scale,rotation_deg,covisible_verified,covisible_matches,outcome,ground_truth_distance_m\n";
   for (const auto& r : records) {
     out << r.query_keyframe << ',' << r.matched_keyframe << ',' << r.query_frame << ','
         << r.matched_frame << ',' << r.score << ',' << r.source << ',' << r.bow_matches << ','
-        << r.bow_matches_covisibles << ',' << r.reference_frame << ',' << r.guided_matches << ',' << r.failed_optimisations << ',' << r.sim3_inliers << ',' << r.projected_matches << ','
+        << r.bow_matches_covisibles << ',' << r.reference_frame << ',' << r.guided_matches << ','
+        << r.failed_optimisations << ',' << r.sim3_inliers << ',' << r.projected_matches << ','
         << r.correction_m << ',' << r.travel << ',' << r.scale << ',' << r.rotation_deg << ','
         << r.covisible_verified << ',';
     for (std::size_t i = 0; i < r.covisible_matches.size(); ++i)

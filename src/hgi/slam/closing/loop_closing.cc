@@ -468,8 +468,14 @@ void LoopClosing::correct(const std::shared_ptr<KeyFrame>& keyframe, LoopVerific
   graph.loop_keyframe = loop.matched;
   graph.current_keyframe = keyframe;
   const geometry::SE3 T_wc = keyframe->inversePose();
+  // How far back the corrected neighbourhood reaches: a neighbour as old as the loop's own
+  // keyframes is moved by the query's correction too.
+  loop.record.corrected_keyframes = 0;
+  loop.record.oldest_corrected_frame = keyframe->frame_id;
   for (const auto& kf : connected) {
     if (kf->isBad()) continue;
+    ++loop.record.corrected_keyframes;
+    loop.record.oldest_corrected_frame = std::min(loop.record.oldest_corrected_frame, kf->frame_id);
     const geometry::SE3 T_iw = kf->pose();
     graph.non_corrected[kf->id] = geometry::Sim3(T_iw);
     // The neighbour keeps its pose relative to the query keyframe.

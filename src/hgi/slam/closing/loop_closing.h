@@ -49,6 +49,10 @@ struct LoopRecord {
   std::string source;         ///< the candidate's source (orb, hgi, orb fallback)
   double correction_ms = 0, essential_graph_ms = 0;
   std::size_t essential_nodes = 0, essential_edges = 0;
+  /// The query and its covisible keyframes, corrected with the loop's Sim(3) before the
+  /// essential graph, and the oldest frame among them.
+  std::size_t corrected_keyframes = 0;
+  std::uint64_t oldest_corrected_frame = 0;
 };
 
 /// One candidate that reached verification and what became of it (the run's

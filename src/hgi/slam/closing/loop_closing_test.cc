@@ -118,10 +118,12 @@ TEST(LoopClosing, ClosesARenderedLoopEndToEnd) {
     const double d = (truth[l.query_frame].pose.translation() -
                       truth[l.matched_frame].pose.translation())
                          .norm();
-    std::printf("loop: frame %llu with frame %llu, %.1f m apart, %d inliers, %d projected\n",
+    std::printf("loop: frame %llu with frame %llu, %.1f m apart, %d inliers, %d projected, "
+                "scale %.3f, %zu keyframes corrected from frame %llu on\n",
                 static_cast<unsigned long long>(l.query_frame),
                 static_cast<unsigned long long>(l.matched_frame), d, l.sim3_inliers,
-                l.projected_matches);
+                l.projected_matches, l.scale, l.corrected_keyframes,
+                static_cast<unsigned long long>(l.oldest_corrected_frame));
     EXPECT_LT(d, 10.0) << "a false loop";
     EXPECT_GE(l.projected_matches, LoopClosingSettings{}.min_projected_matches);
   }
@@ -161,46 +163,12 @@ TEST(LoopClosing, ClosesTheLoopInItsOwnThread) {
   EXPECT_LT(r.ate, 0.005 * r.length);
 }
 
-TEST(LoopClosing, VerificationRejectsACandidateFromAnotherPlace) {
-  LoopRun& r = ClosedLoopRun();
-  std::vector<std::shared_ptr<KeyFrame>> keyframes;
-  for (const auto& kf : r.system->map().keyFrames())
-    if (!kf->isBad()) keyframes.push_back(kf);
-  ASSERT_GT(keyframes.size(), 10u);
-  // Verification alone, through a loop closer over the same map.
-  auto place = std::make_unique<BowPlaceRecognizer>(TestVocabulary(), TestBowSettings());
-  for (const auto& kf : keyframes) place->add(kf);
-  // The query: a keyframe of the first lap's second side; the candidate: the keyframe most
-  // similar to it by bag of words among those more than 30 m away (a different place).
-  const auto query = keyframes[keyframes.size() / 3];
-  std::shared_ptr<KeyFrame> candidate;
-  double best_score = -1, distance = 0;
-  for (const auto& kf : keyframes) {
-    const double d = (TruePosition(r, *kf) - TruePosition(r, *query)).norm();
-    const double s = place->score(*query, *kf);
-    if (d > 30.0 && s > best_score) best_score = s, candidate = kf, distance = d;
-  }
-  ASSERT_TRUE(candidate);
-  LoopClosing closing(LoopClosingSettings{}, MatcherSettings{}, BundleAdjustmentSettings{},
-                      r.system->map(), *place, r.system->localMapping(),
-                      std::make_unique<OrbLoopSource>(*place));
-  const LoopVerification v = closing.verify(query, {{candidate, best_score}});
-  const auto c = closing.counts();
-  std::printf("query frame %llu, candidate frame %llu %.0f m away, BoW score %.3f: %s (few BoW "
-              "matches %d, RANSAC failed %d, few inliers %d, few projected %d)\n",
-              static_cast<unsigned long long>(query->frame_id),
-              static_cast<unsigned long long>(candidate->frame_id), distance, best_score,
-              v.accepted ? "accepted" : "rejected", c.few_bow_matches, c.ransac_failed,
-              c.few_inliers, c.few_projected);
-  EXPECT_FALSE(v.accepted);
-}
-
 // ORB-SLAM3's bag-of-words region (the candidate's covisible keyframes in the BoW matching,
 // 15 RANSAC inliers, the guided projection) over the closed run's map: the loop's own pair is
 // now one covisible neighbourhood, which the region check drops (ORB-SLAM3's bAbortByNearKF),
-// and the most similar keyframe from another place is still rejected.
-TEST(LoopClosing, VerificationWithTheBowRegionRejectsNeighboursAndAnotherPlace) {
-  LoopRun& r = ClosedLoopRun();
+// and the most similar keyframe from another place is still rejected. (ASSERTs return from
+// here only; the caller's checks are done by then.)
+void CheckBowRegionVerification(LoopRun& r) {
   const auto loops = r.system->loopClosing()->loops();
   ASSERT_GE(loops.size(), 1u);
   std::shared_ptr<KeyFrame> query, matched;
@@ -240,6 +208,42 @@ TEST(LoopClosing, VerificationWithTheBowRegionRejectsNeighboursAndAnotherPlace) 
               records[1].bow_matches, records[1].bow_matches_covisibles,
               records[1].guided_matches, records[1].outcome.c_str());
   EXPECT_GE(records[1].bow_matches_covisibles, records[1].bow_matches);
+}
+
+TEST(LoopClosing, VerificationRejectsACandidateFromAnotherPlace) {
+  LoopRun& r = ClosedLoopRun();
+  std::vector<std::shared_ptr<KeyFrame>> keyframes;
+  for (const auto& kf : r.system->map().keyFrames())
+    if (!kf->isBad()) keyframes.push_back(kf);
+  ASSERT_GT(keyframes.size(), 10u);
+  // Verification alone, through a loop closer over the same map.
+  auto place = std::make_unique<BowPlaceRecognizer>(TestVocabulary(), TestBowSettings());
+  for (const auto& kf : keyframes) place->add(kf);
+  // The query: a keyframe of the first lap's second side; the candidate: the keyframe most
+  // similar to it by bag of words among those more than 30 m away (a different place).
+  const auto query = keyframes[keyframes.size() / 3];
+  std::shared_ptr<KeyFrame> candidate;
+  double best_score = -1, distance = 0;
+  for (const auto& kf : keyframes) {
+    const double d = (TruePosition(r, *kf) - TruePosition(r, *query)).norm();
+    const double s = place->score(*query, *kf);
+    if (d > 30.0 && s > best_score) best_score = s, candidate = kf, distance = d;
+  }
+  ASSERT_TRUE(candidate);
+  LoopClosing closing(LoopClosingSettings{}, MatcherSettings{}, BundleAdjustmentSettings{},
+                      r.system->map(), *place, r.system->localMapping(),
+                      std::make_unique<OrbLoopSource>(*place));
+  const LoopVerification v = closing.verify(query, {{candidate, best_score}});
+  const auto c = closing.counts();
+  std::printf("query frame %llu, candidate frame %llu %.0f m away, BoW score %.3f: %s (few BoW "
+              "matches %d, RANSAC failed %d, few inliers %d, few projected %d)\n",
+              static_cast<unsigned long long>(query->frame_id),
+              static_cast<unsigned long long>(candidate->frame_id), distance, best_score,
+              v.accepted ? "accepted" : "rejected", c.few_bow_matches, c.ransac_failed,
+              c.few_inliers, c.few_projected);
+  EXPECT_FALSE(v.accepted);
+  // The same run's map serves the region's checks (one rendered run per test process).
+  CheckBowRegionVerification(r);
 }
 
 }  // namespace
