@@ -2,6 +2,7 @@
 // log, timing and the ATE against ground truth when the sequence has it. Ctrl-C stops the run
 // and still writes what was tracked.
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -216,6 +217,7 @@ void Run(const RunOptions& o) {
 
   std::size_t tracked = 0;
   for (const auto& r : records) tracked += r.state == slam::TrackingState::kOk;
+  tracked -= std::min(tracked, system.tracking().withdrawnFrames().size());  // lost after all
   const auto t = system.tracking().trackTiming().summary();
   const auto orb = system.tracking().orbTiming().summary();
   std::printf(

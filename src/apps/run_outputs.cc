@@ -55,6 +55,32 @@ void WriteTrackingLog(const std::string& path, const std::vector<slam::FrameReco
   }
 }
 
+// Every candidate keyframe tried for every lost frame; with per-frame ground truth also the
+// true distance between the frame and the candidate's frame (docs/SLAM.md's rule: a
+// relocalisation is false when it is more than 10 m).
+void WriteRelocalizations(const std::string& path,
+                          const std::vector<slam::RelocalizationAttempt>& attempts,
+                          io::FrameSource& source) {
+  std::ofstream out(path);
+  if (!out) throw InputError(path, "cannot write");
+  const auto& gt = source.groundTruth();
+  const bool with_gt = !gt.empty() && source.groundTruthFrames().size() == source.size() &&
+                       gt.poses.size() == source.size();
+  out << "frame,keyframe,keyframe_frame,rank,candidates,bow_matches,pnp_inliers,"
+         "optimised_inliers,final_inliers,local_map_inliers,outcome,ground_truth_distance_m\n";
+  for (const auto& a : attempts) {
+    out << a.frame_id << ',' << a.keyframe_id << ',' << a.keyframe_frame << ',' << a.rank << ','
+        << a.candidates << ',' << a.bow_matches << ',' << a.pnp_inliers << ','
+        << a.optimised_inliers << ',' << a.final_inliers << ',' << a.local_map_inliers << ','
+        << a.outcome << ',';
+    if (with_gt && a.frame_id < gt.poses.size() && a.keyframe_frame < gt.poses.size())
+      out << (gt.poses[a.frame_id].pose.translation() -
+              gt.poses[a.keyframe_frame].pose.translation())
+                 .norm();
+    out << '\n';
+  }
+}
+
 std::optional<AteReport> ComputeRunAte(const io::Trajectory& estimate, io::FrameSource& source) {
   const io::Trajectory& gt = source.groundTruth();
   if (gt.empty() || estimate.size() < 3) return std::nullopt;
@@ -286,10 +312,19 @@ std::optional<AteReport> WriteRunOutputs(const std::string& dir, const slam::Sys
       io::WriteKittiPoses(file("ground_truth_kitti.txt"), gt_slice);
     }
   }
-  WriteTrackingLog(file("tracking.csv"), records);
+  // Frames of a withdrawn relocalisation's trial were reported tracked and are lost after all.
+  std::vector<slam::FrameRecord> final_records = records;
+  for (std::uint64_t id : system.tracking().withdrawnFrames()) {
+    if (id >= final_records.size() || final_records[id].frame_id != id) continue;
+    final_records[id].state = slam::TrackingState::kLost;
+    final_records[id].method += " (withdrawn)";
+    final_records[id].keyframe = false;
+  }
+  WriteTrackingLog(file("tracking.csv"), final_records);
+  WriteRelocalizations(file("relocalisations.csv"), system.tracking().relocalizationLog(), source);
 
   std::size_t tracked_frames = 0, lost_frames = 0, first_tracked = records.size();
-  for (const auto& r : records) {
+  for (const auto& r : final_records) {
     if (r.state == slam::TrackingState::kOk) {
       ++tracked_frames;
       first_tracked = std::min<std::size_t>(first_tracked, r.frame_id);
@@ -404,6 +439,13 @@ std::optional<AteReport> WriteRunOutputs(const std::string& dir, const slam::Sys
   j["first_tracked_frame"] =
       first_tracked < records.size() ? static_cast<long>(first_tracked) : -1L;
   j["relocalizations"] = tracking.relocalizations();
+  {
+    std::map<std::string, int> outcomes;
+    for (const auto& a : tracking.relocalizationLog())
+      if (a.local_map_inliers >= 0 || a.outcome == "accepted") ++outcomes[a.outcome];
+    j["relocalization_outcomes"] = outcomes;  // accepted ones: trusted, withdrawn, lost at once
+    j["relocalization_withdrawn_frames"] = tracking.withdrawnFrames().size();
+  }
   j["map_resets"] = tracking.resets();
   j["keyframes"] = system.map().numKeyFrames();
   j["keyframes_culled"] = mapping.keyframesCulled();

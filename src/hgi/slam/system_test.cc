@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -18,24 +19,34 @@ struct RunResult {
   double ate = -1, length = 0;
   int tracked = 0, lost = 0, relocalizations = 0;
   std::size_t keyframes = 0;
+  std::size_t keyframes_before_gap = 0;  ///< map keyframes when the first black frame came
+  std::vector<RelocalizationAttempt> relocalization_log;
+  std::vector<std::uint64_t> withdrawn_frames;
 };
 
 // Frame i of the run shows ground-truth pose truth[i] (a black image when the pose is null).
+// world_of[i], when given and not null, is the world frame i is rendered in (the box by default).
 RunResult RunSystem(const std::vector<std::optional<geometry::SE3>>& truth, bool sequential,
                     const geometry::PinholeCamera& cam = testing::TestCamera(),
-                    const SlamSettings& settings = {}) {
-  static const testing::BoxWorld world;
+                    const SlamSettings& settings = {},
+                    const std::vector<const testing::BoxWorld*>& world_of = {}) {
+  static const testing::BoxWorld box;
   RunResult out;
   System system(cam, settings, SystemOptions{sequential});
   for (std::size_t i = 0; i < truth.size(); ++i) {
+    const testing::BoxWorld& world = i < world_of.size() && world_of[i] ? *world_of[i] : box;
     const cv::Mat image = truth[i] ? world.render(cam, *truth[i])
                                    : cv::Mat(cam.height, cam.width, CV_8U, cv::Scalar(0));
+    if (!truth[i] && out.keyframes_before_gap == 0)
+      out.keyframes_before_gap = system.map().numKeyFrames();
     out.records.push_back(system.track(image, 0.1 * static_cast<double>(i)));
   }
   system.shutdown();
   out.trajectory = system.frameTrajectory();
   out.keyframes = system.map().numKeyFrames();
   out.relocalizations = system.tracking().relocalizations();
+  out.relocalization_log = system.tracking().relocalizationLog();
+  out.withdrawn_frames = system.tracking().withdrawnFrames();
   for (const auto& r : out.records) {
     out.tracked += r.state == TrackingState::kOk;
     out.lost += r.state == TrackingState::kLost;
@@ -103,6 +114,51 @@ TEST(System, RelocalisesAfterADroppedStretchOfFrames) {
     lost_after_gap += r.records[i].state != TrackingState::kOk;
   EXPECT_LE(lost_after_gap, 2) << "relocalisation should succeed on the first frames back";
   EXPECT_LT(r.ate, 0.01 * r.length);
+}
+
+TEST(System, WithdrawsARelocalisationInANeverMappedPlace) {
+  // Forward 80 frames through the mapped box, the camera covered for 5 frames, then a
+  // never-mapped place (another box, other textures) whose first view happens to look exactly
+  // like frame 50 of the map: the look-alike relocalises, the next frames do not track, so the
+  // relocalisation is withdrawn in its trial and the camera stays lost.
+  const auto path = testing::ForwardTrajectory(80);
+  std::vector<std::optional<geometry::SE3>> truth;
+  for (int i = 0; i < 80; ++i) truth.emplace_back(path[static_cast<std::size_t>(i)]);
+  for (int i = 0; i < 5; ++i) truth.emplace_back(std::nullopt);
+  testing::BoxWorldSettings elsewhere_settings;
+  elsewhere_settings.seed = 8;
+  static const testing::BoxWorld elsewhere(elsewhere_settings);
+  // Up to the look-alike view the mapped box, then the other one.
+  std::vector<const testing::BoxWorld*> world_of(truth.size() + 1, nullptr);
+  truth.emplace_back(path[50]);
+  for (int i = 51; i < 70; ++i) {
+    truth.emplace_back(path[static_cast<std::size_t>(i)]);
+    world_of.push_back(&elsewhere);
+  }
+  for (const int trial : {0, 5}) {
+    SlamSettings settings;
+    settings.relocalization.trial_frames = trial;
+    const RunResult r = RunSystem(truth, true, testing::TestCamera(), settings, world_of);
+    ASSERT_GE(r.relocalizations, 1);
+    ASSERT_EQ(r.records[85].relocalized, true) << "the look-alike view relocalises";
+    const auto& log = r.relocalization_log;
+    const auto accepted = std::find_if(log.begin(), log.end(), [](const auto& a) {
+      return a.frame_id == 85 && a.final_inliers >= 50;
+    });
+    ASSERT_NE(accepted, log.end());
+    bool posed_after_gap = false;
+    for (const auto& p : r.trajectory) posed_after_gap |= p.frame_id >= 85 && !p.lost;
+    if (trial == 0) {
+      // ORB-SLAM2's rule keeps it: the look-alike frame is posed.
+      EXPECT_EQ(accepted->outcome, "trusted");
+      EXPECT_TRUE(posed_after_gap);
+    } else {
+      EXPECT_EQ(accepted->outcome, "withdrawn");
+      EXPECT_FALSE(posed_after_gap) << "no frame after the gap may keep a pose";
+      EXPECT_EQ(r.withdrawn_frames.front(), 85u);
+      EXPECT_EQ(r.keyframes, r.keyframes_before_gap) << "nothing reached the map";
+    }
+  }
 }
 
 class UpsampledSystem : public ::testing::TestWithParam<double> {};

@@ -45,12 +45,20 @@ RelocalizationOutcome Relocalizer::relocalize(Frame& frame, const PlaceRecognize
   out.candidates = static_cast<int>(candidates.size());
   const cv::Mat K = frame.camera->pinhole.cvK();
   const OrbMatcher projection_matcher(settings_.projection_nn_ratio, true, matcher_);
+  int rank = 0;
   for (const auto& keyframe : candidates) {
     if (keyframe->isBad()) continue;
+    RelocalizationAttempt& a = out.attempts.emplace_back();
+    a.frame_id = frame.id;
+    a.keyframe_id = keyframe->id;
+    a.keyframe_frame = keyframe->frame_id;
+    a.rank = rank++;
+    a.candidates = out.candidates;
     frame.clearMatches();
     frame.T_cw.reset();
-    const int matches = place.matchKeyFrame(*keyframe, frame, settings_.nn_ratio, true);
-    if (matches < settings_.min_matches) continue;
+    a.bow_matches = place.matchKeyFrame(*keyframe, frame, settings_.nn_ratio, true);
+    a.outcome = "few_bow_matches";
+    if (a.bow_matches < settings_.min_matches) continue;
 
     std::vector<cv::Point3f> object;
     std::vector<cv::Point2f> image;
@@ -71,7 +79,13 @@ RelocalizationOutcome Relocalizer::relocalize(Frame& frame, const PlaceRecognize
                                            settings_.pnp_iterations,
                                            static_cast<float>(settings_.pnp_reprojection_error),
                                            settings_.pnp_confidence, inliers, cv::SOLVEPNP_EPNP);
-    if (!solved || static_cast<int>(inliers.size()) < settings_.pnp_min_inliers) continue;
+    a.pnp_inliers = solved ? static_cast<int>(inliers.size()) : 0;
+    a.outcome = solved ? "few_pnp_inliers" : "pnp_failed";
+    if (!solved || a.pnp_inliers < settings_.pnp_min_inliers) continue;
+    a.outcome = "low_pnp_inlier_ratio";
+    if (static_cast<float>(a.pnp_inliers) <
+        settings_.pnp_min_inlier_ratio * static_cast<float>(object.size()))
+      continue;
 
     cv::Mat R_cv;
     cv::Rodrigues(rvec, R_cv);
@@ -87,6 +101,9 @@ RelocalizationOutcome Relocalizer::relocalize(Frame& frame, const PlaceRecognize
       if (!keep[i]) frame.map_points[i].reset();
 
     int good = OptimizePose(frame, pose_);
+    a.optimised_inliers = good;
+    a.final_inliers = good;
+    a.outcome = "few_optimised_inliers";
     if (good < settings_.min_pose_inliers) continue;
     auto found = KeepInliers(frame);
     // Too few inliers: look for more in the candidate with the estimated pose.
@@ -104,8 +121,11 @@ RelocalizationOutcome Relocalizer::relocalize(Frame& frame, const PlaceRecognize
         KeepInliers(frame);
       }
     }
+    a.final_inliers = good;
+    a.outcome = "few_final_inliers";
     if (good >= settings_.target_inliers) {
       KeepInliers(frame);
+      a.outcome = "accepted";
       out.success = true;
       out.inliers = good;
       out.keyframe_id = keyframe->id;

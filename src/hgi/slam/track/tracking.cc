@@ -1,5 +1,6 @@
 #include "hgi/slam/track/tracking.h"
 
+#include <algorithm>
 #include <cmath>
 #include <mutex>
 #include <utility>
@@ -153,12 +154,15 @@ bool Tracking::trackInitialized(Frame& frame, FrameRecord* record) {
     }
   } else {
     record->method = "relocalisation";
-    const RelocalizationOutcome outcome = relocalizer_.relocalize(frame, place_);
+    RelocalizationOutcome outcome = relocalizer_.relocalize(frame, place_);
     ok = outcome.success;
+    relocalization_log_.insert(relocalization_log_.end(), outcome.attempts.begin(),
+                               outcome.attempts.end());
     if (ok) {
       last_relocalization_frame_id_ = frame.id;
       ++relocalizations_;
       record->relocalized = true;
+      trial_ = Trial{frame.id, relocalization_log_.size() - 1, poses_.size()};
     }
   }
   frame.reference_keyframe = reference_keyframe_;
@@ -167,6 +171,19 @@ bool Tracking::trackInitialized(Frame& frame, FrameRecord* record) {
   const int inliers = record->inliers;
   state_ = ok ? TrackingState::kOk : TrackingState::kLost;
   record->state = state_;
+  if (trial_) {
+    RelocalizationAttempt& attempt = relocalization_log_[trial_->attempt];
+    if (record->relocalized) attempt.local_map_inliers = inliers;
+    if (!ok && record->relocalized) {
+      attempt.outcome = "lost_in_local_map";
+      trial_.reset();
+    } else if (!ok) {
+      withdrawRelocalization();
+    } else if (frame.id + 1 >= trial_->frame_id + static_cast<std::uint64_t>(trialFrames())) {
+      attempt.outcome = "trusted";
+      trial_.reset();
+    }
+  }
 
   if (ok) {
     velocity_ =
@@ -282,7 +299,32 @@ bool Tracking::trackLocalMap(Frame& frame, FrameRecord* record) {
   return *inliers >= settings_.tracking.local_min_inliers;
 }
 
+int Tracking::trialFrames() const {
+  const int trial = settings_.relocalization.trial_frames;
+  return trial < 0 ? max_frames_ : std::max(trial, 1);  // 1: trusted on its own frame
+}
+
+void Tracking::withdrawRelocalization() {
+  relocalization_log_[trial_->attempt].outcome = "withdrawn";
+  // The trial's frames repeat the last pose before the relocalisation, as lost frames do.
+  const std::size_t first = trial_->first_pose;
+  for (std::size_t k = first; k < poses_.size(); ++k) {
+    withdrawn_frames_.push_back(poses_[k].frame_id);
+    if (first == 0) {
+      poses_[k].lost = true;
+      continue;
+    }
+    RelativePose lost = poses_[first - 1];
+    lost.frame_id = poses_[k].frame_id;
+    lost.timestamp = poses_[k].timestamp;
+    lost.lost = true;
+    poses_[k] = lost;
+  }
+  trial_.reset();
+}
+
 bool Tracking::needNewKeyFrame(const Frame& frame, int inliers) const {
+  if (trial_) return false;  // nothing reaches the map before the relocalisation is trusted
   const auto keyframes = static_cast<int>(map_.numKeyFrames());
   const auto max_frames = static_cast<std::uint64_t>(max_frames_);
   if (frame.id < last_relocalization_frame_id_ + max_frames && keyframes > max_frames_)
@@ -331,6 +373,7 @@ void Tracking::resetMap() {
   last_keyframe_.reset();
   last_keyframe_frame_id_ = 0;
   last_relocalization_frame_id_ = 0;
+  trial_.reset();
   poses_.clear();
   keyframe_pending_ = false;
   ++resets_;

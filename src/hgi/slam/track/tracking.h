@@ -70,7 +70,13 @@ class Tracking {
 
   TrackingState state() const { return state_; }
   const std::vector<RelativePose>& relativePoses() const { return poses_; }
+  /// Relocalisations accepted by the relocaliser (those lost at once in the local map and those
+  /// withdrawn in their trial included).
   int relocalizations() const { return relocalizations_; }
+  /// Every candidate tried for every lost frame (relocalisations.csv).
+  const std::vector<RelocalizationAttempt>& relocalizationLog() const { return relocalization_log_; }
+  /// Frames tracked in the trial of a relocalisation that was then withdrawn: lost after all.
+  const std::vector<std::uint64_t>& withdrawnFrames() const { return withdrawn_frames_; }
   int resets() const { return resets_; }
   /// Called on a map reset once local mapping has dropped its queue and before the map is
   /// cleared (System: loop closing drops its queue and state there, as ORB-SLAM2's Reset).
@@ -92,6 +98,10 @@ class Tracking {
   void updateLastFramePose();
   void replaceReplacedPointsOfLastFrame();
   void resetMap();
+  /// Lost during a relocalisation's trial: its frames become lost frames.
+  void withdrawRelocalization();
+  /// Frames a relocalisation stays on trial, its own included.
+  int trialFrames() const;
 
   SlamSettings settings_;
   feature::OrbExtractor extractor_;
@@ -115,6 +125,15 @@ class Tracking {
   bool keyframe_pending_ = false;  ///< a keyframe went to local mapping since the last frame
   std::vector<RelativePose> poses_;
   int relocalizations_ = 0, resets_ = 0;
+  /// A relocalisation on trial (RelocalizationSettings::trial_frames).
+  struct Trial {
+    std::uint64_t frame_id = 0;  ///< the relocalised frame
+    std::size_t attempt = 0;     ///< its row of relocalization_log_
+    std::size_t first_pose = 0;  ///< its entry of poses_
+  };
+  std::optional<Trial> trial_;
+  std::vector<RelocalizationAttempt> relocalization_log_;
+  std::vector<std::uint64_t> withdrawn_frames_;
   std::function<void()> reset_listener_;
   TimingStats track_timing_, orb_timing_;
 };

@@ -21,6 +21,10 @@ RelocalizationSettings RelocalizationSettings::FromSettings(const io::Settings& 
   o.pnp_reprojection_error =
       s.getDouble("Relocalization.pnpReprojectionError", o.pnp_reprojection_error);
   o.target_inliers = s.getInt("Relocalization.targetInliers", o.target_inliers);
+  o.pnp_min_inliers = s.getInt("Relocalization.pnpMinInliers", o.pnp_min_inliers);
+  o.pnp_min_inlier_ratio = static_cast<float>(
+      s.getDouble("Relocalization.pnpMinInlierRatio", o.pnp_min_inlier_ratio));
+  o.trial_frames = s.getInt("Relocalization.trialFrames", o.trial_frames);
   return o;
 }
 
