@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Relocalisations of a `hgi_slam run` judged by ground truth, and acceptance rules tried offline.
 
-usage: reloc_check.py RUN_DIR POSES.txt [--trials 2,5,10] [--ratios 0.5] [--list]
+usage: reloc_check.py RUN_DIR POSES.txt [--trials 2,5,10] [--ratios 0.5] [--pnp 30] [--list]
 
 Reads RUN_DIR/relocalisations.csv (every candidate tried for every lost frame) and
 RUN_DIR/tracking.csv. A relocalisation is false when the frame's true position is more than
@@ -9,7 +9,7 @@ RUN_DIR/tracking.csv. A relocalisation is false when the frame's true position i
 accepted relocalisation it gives that distance, the distance to the nearest keyframe made
 before it (over 10 m: the place was never mapped), the PnP inlier ratio and how many frames were
 tracked from it on; then how many true and false ones each rule would keep: a PnP inlier ratio
-(inliers / BoW matches) and a trial of N frames (kept when tracked N frames in a row, the
+(inliers / BoW matches), a PnP inlier minimum and a trial of N frames (kept when tracked N frames in a row, the
 relocalised frame included; exact for N up to ORB-SLAM2's mMaxFrames, when the run blocked
 keyframes after a relocalisation).
 """
@@ -42,6 +42,7 @@ def main():
     ap.add_argument("poses")
     ap.add_argument("--trials", default="1,2,3,5,10")
     ap.add_argument("--ratios", default="0.5")
+    ap.add_argument("--pnp", default="30", help="PnP inlier minimums to try")
     ap.add_argument("--list", action="store_true", help="one line per accepted relocalisation")
     a = ap.parse_args()
     gt = read_positions(a.poses)
@@ -92,6 +93,10 @@ def main():
     for q in [float(x) for x in a.ratios.split(",") if x]:
         kept = [r for r in relocs if r["ratio"] >= q]
         print(f"PnP inlier ratio >= {q:g}: keeps {sum(not r['false'] for r in kept)} true, "
+              f"{sum(r['false'] for r in kept)} false")
+    for m in [int(x) for x in a.pnp.split(",") if x]:
+        kept = [r for r in relocs if r["pnp"] >= m]
+        print(f"PnP inliers >= {m}: keeps {sum(not r['false'] for r in kept)} true, "
               f"{sum(r['false'] for r in kept)} false")
     for n in [int(x) for x in a.trials.split(",") if x]:
         kept = [r for r in relocs if r["run"] >= n]

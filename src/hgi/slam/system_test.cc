@@ -106,8 +106,15 @@ TEST(System, RelocalisesAfterADroppedStretchOfFrames) {
   for (int i = 0; i < 80; ++i) truth.emplace_back(path[static_cast<std::size_t>(i)]);
   for (int i = 0; i < 5; ++i) truth.emplace_back(std::nullopt);
   for (int i = 50; i < 80; ++i) truth.emplace_back(path[static_cast<std::size_t>(i)]);
-  const RunResult r = RunSystem(truth, true);
+  // At the sequence's 10 fps the map's 20-odd keyframes exceed mMaxFrames (10): the
+  // relocalisation goes through its 10-frame trial and must be trusted.
+  SlamSettings settings;
+  settings.fps = 10;
+  const RunResult r = RunSystem(truth, true, testing::TestCamera(), settings);
   EXPECT_GE(r.relocalizations, 1);
+  EXPECT_TRUE(r.withdrawn_frames.empty());
+  EXPECT_TRUE(std::any_of(r.relocalization_log.begin(), r.relocalization_log.end(),
+                          [](const auto& a) { return a.outcome == "trusted"; }));
   EXPECT_EQ(r.records.back().state, TrackingState::kOk);
   int lost_after_gap = 0;
   for (std::size_t i = 85; i < r.records.size(); ++i)
@@ -117,37 +124,39 @@ TEST(System, RelocalisesAfterADroppedStretchOfFrames) {
 }
 
 TEST(System, WithdrawsARelocalisationInANeverMappedPlace) {
-  // Forward 80 frames through the mapped box, the camera covered for 5 frames, then a
+  // Forward 60 frames through the mapped box, the camera covered for 5 frames, then a
   // never-mapped place (another box, other textures) whose first view happens to look exactly
-  // like frame 50 of the map: the look-alike relocalises, the next frames do not track, so the
+  // like frame 40 of the map: the look-alike relocalises, the next frames do not track, so the
   // relocalisation is withdrawn in its trial and the camera stays lost.
-  const auto path = testing::ForwardTrajectory(80);
+  const auto path = testing::ForwardTrajectory(60);
   std::vector<std::optional<geometry::SE3>> truth;
-  for (int i = 0; i < 80; ++i) truth.emplace_back(path[static_cast<std::size_t>(i)]);
+  for (int i = 0; i < 60; ++i) truth.emplace_back(path[static_cast<std::size_t>(i)]);
   for (int i = 0; i < 5; ++i) truth.emplace_back(std::nullopt);
+  const std::size_t look_alike = truth.size();
   testing::BoxWorldSettings elsewhere_settings;
   elsewhere_settings.seed = 8;
   static const testing::BoxWorld elsewhere(elsewhere_settings);
   // Up to the look-alike view the mapped box, then the other one.
   std::vector<const testing::BoxWorld*> world_of(truth.size() + 1, nullptr);
-  truth.emplace_back(path[50]);
-  for (int i = 51; i < 70; ++i) {
+  truth.emplace_back(path[40]);
+  for (int i = 41; i < 55; ++i) {
     truth.emplace_back(path[static_cast<std::size_t>(i)]);
     world_of.push_back(&elsewhere);
   }
   for (const int trial : {0, 5}) {
     SlamSettings settings;
+    settings.fps = 10;  // mMaxFrames 10: the map's 20-odd keyframes get a trial
     settings.relocalization.trial_frames = trial;
     const RunResult r = RunSystem(truth, true, testing::TestCamera(), settings, world_of);
     ASSERT_GE(r.relocalizations, 1);
-    ASSERT_EQ(r.records[85].relocalized, true) << "the look-alike view relocalises";
+    ASSERT_EQ(r.records[look_alike].relocalized, true) << "the look-alike view relocalises";
     const auto& log = r.relocalization_log;
-    const auto accepted = std::find_if(log.begin(), log.end(), [](const auto& a) {
-      return a.frame_id == 85 && a.final_inliers >= 50;
+    const auto accepted = std::find_if(log.begin(), log.end(), [&](const auto& a) {
+      return a.frame_id == look_alike && a.final_inliers >= 50;
     });
     ASSERT_NE(accepted, log.end());
     bool posed_after_gap = false;
-    for (const auto& p : r.trajectory) posed_after_gap |= p.frame_id >= 85 && !p.lost;
+    for (const auto& p : r.trajectory) posed_after_gap |= p.frame_id >= look_alike && !p.lost;
     if (trial == 0) {
       // ORB-SLAM2's rule keeps it: the look-alike frame is posed.
       EXPECT_EQ(accepted->outcome, "trusted");
@@ -155,7 +164,8 @@ TEST(System, WithdrawsARelocalisationInANeverMappedPlace) {
     } else {
       EXPECT_EQ(accepted->outcome, "withdrawn");
       EXPECT_FALSE(posed_after_gap) << "no frame after the gap may keep a pose";
-      EXPECT_EQ(r.withdrawn_frames.front(), 85u);
+      ASSERT_FALSE(r.withdrawn_frames.empty());
+      EXPECT_EQ(r.withdrawn_frames.front(), look_alike);
       EXPECT_EQ(r.keyframes, r.keyframes_before_gap) << "nothing reached the map";
     }
   }

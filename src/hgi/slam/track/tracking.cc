@@ -162,7 +162,12 @@ bool Tracking::trackInitialized(Frame& frame, FrameRecord* record) {
       last_relocalization_frame_id_ = frame.id;
       ++relocalizations_;
       record->relocalized = true;
-      trial_ = Trial{frame.id, relocalization_log_.size() - 1, poses_.size()};
+      // A map of at most mMaxFrames keyframes needs new keyframes at once (ORB-SLAM2 blocks
+      // none there), so a trial, which blocks them, applies to larger maps only.
+      if (map_.numKeyFrames() > static_cast<std::size_t>(max_frames_))
+        trial_ = Trial{frame.id, relocalization_log_.size() - 1, poses_.size()};
+      else
+        relocalization_log_.back().outcome = "trusted";
     }
   }
   frame.reference_keyframe = reference_keyframe_;
@@ -171,9 +176,10 @@ bool Tracking::trackInitialized(Frame& frame, FrameRecord* record) {
   const int inliers = record->inliers;
   state_ = ok ? TrackingState::kOk : TrackingState::kLost;
   record->state = state_;
+  if (record->relocalized) relocalization_log_.back().local_map_inliers = inliers;
+  if (record->relocalized && !ok) relocalization_log_.back().outcome = "lost_in_local_map";
   if (trial_) {
     RelocalizationAttempt& attempt = relocalization_log_[trial_->attempt];
-    if (record->relocalized) attempt.local_map_inliers = inliers;
     if (!ok && record->relocalized) {
       attempt.outcome = "lost_in_local_map";
       trial_.reset();

@@ -47,10 +47,11 @@ struct RelocalizationSettings {
   int pnp_iterations = 300;      ///< PnPsolver max iterations
   double pnp_confidence = 0.99;  ///< PnPsolver probability
   /// PnP RANSAC support needed before pose optimisation and the projection searches.
-  /// ORB-SLAM2's PnPsolver minInliers is 10; 30 here: on the training renders (KITTI 00/05
-  /// kidnap sequences and KITTI 02, seed 2002; docs/SLAM.md "Relocalisation") every false
-  /// relocalisation had 10-22 PnP inliers that the projection searches grew past 50 on a
-  /// look-alike facade, every true one 165-537.
+  /// ORB-SLAM2's PnPsolver minInliers is 10; 30 here, chosen on the training renders (KITTI
+  /// 00/05 kidnap sequences and KITTI 02, seed 2002; docs/SLAM.md "Relocalisation"): every
+  /// false relocalisation had 10-22 PnP inliers that the projection searches grew past 50 on
+  /// a look-alike facade. True revisits accepted at 10 with 12-15 come back a few frames later
+  /// with 34 or more (5-7 frames later on the natural revisits of KITTI 00).
   int pnp_min_inliers = 30;
   /// PnPsolver epsilon (SetRansacParameters(0.99, 10, 300, 4, 0.5, 5.991)): ORB-SLAM2's RANSAC
   /// needs max(minInliers, epsilon * matches) inliers, so half the BoW matches must agree.
@@ -66,9 +67,10 @@ struct RelocalizationSettings {
   int narrow_max_distance = 64;
   int narrow_search_min_inliers = 30;  ///< the narrow search runs when nGood > 30
   float projection_nn_ratio = 0.9f;    ///< ORBmatcher matcher2(0.9, true)
-  /// Trial after a relocalisation: for this many frames no keyframe is made (ORB-SLAM2 blocks
-  /// keyframes for mMaxFrames after a relocalisation once the map has more than mMaxFrames
-  /// keyframes; here always) and each frame must track the local map with
+  /// Trial after a relocalisation into a map of more than mMaxFrames keyframes: for this many
+  /// frames no keyframe is made (ORB-SLAM2 blocks keyframes for mMaxFrames after a
+  /// relocalisation in such a map; a smaller map needs its keyframes, and is trusted at once)
+  /// and each frame must track the local map with
   /// Tracking's local_min_inliers_after_relocalisation. Lost within the trial, the
   /// relocalisation is withdrawn: its frames count as lost and nothing reached the map. A
   /// look-alike place mostly matches for one frame and then fails as the view moves on (the
