@@ -37,10 +37,12 @@ struct SlamSettings {
   /// of each pyramid level, and on cameras of short focal length (the half-resolution KITTI
   /// renders, fx 354 px) that quantisation alone makes the map's scale shrink; the ATE falls
   /// about as 1/factor^2 and the extraction cost grows as factor^2 (docs/SLAM.md, "Scale
-  /// drift"). System.imageUpsample: 1 = off, as ORB-SLAM2, and the default: on the renders it
-  /// lowers the ATE without loop closing but the small rendered loop of the loop-closing tests
-  /// ends worse with loops closed (docs/SLAM.md); 0 = automatic (upsampleFor()).
-  double image_upsample = 1;
+  /// drift"). System.imageUpsample: 0 = automatic (upsampleFor()), the default: on the
+  /// training renders it lowers the ATE both without loop closing (2.59% -> 1.22%) and with
+  /// loops closed (0.34% -> 0.20%, 0.12% -> 0.04%, 0.45% -> 0.15%; docs/SLAM.md); it leaves
+  /// cameras of 530 px and longer focal length (full-resolution KITTI, TUM) as they are.
+  /// 1 = off, as ORB-SLAM2.
+  double image_upsample = 0;
   /// System.minFocalLength, px: the automatic factor (System.imageUpsample: 0) enlarges frames
   /// whose camera has a shorter focal length up to this one. 530 px = 1.5 x the
   /// half-resolution KITTI renders' 354 px, the factor chosen on a training render's

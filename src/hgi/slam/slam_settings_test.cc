@@ -30,7 +30,7 @@ TEST(SlamSettings, ExplicitUpsampleWinsOverTheAutomaticOne) {
   const auto s = SlamSettings::FromSettings(
       io::Settings::FromString("%YAML:1.0\nSystem.imageUpsample: 1\n"));
   EXPECT_EQ(s.upsampleFor(CameraWithFocalLength(353.5)), 1.0);  // ORB-SLAM2's behaviour
-  EXPECT_EQ(SlamSettings{}.upsampleFor(CameraWithFocalLength(353.5)), 1.0);  // the default
+  EXPECT_NEAR(SlamSettings{}.upsampleFor(CameraWithFocalLength(353.5)), 1.499, 1e-3);  // the default: automatic
   const auto t = SlamSettings::FromSettings(io::Settings::FromString(
       "%YAML:1.0\nSystem.imageUpsample: 0\nSystem.minFocalLength: 707.0\n"
       "System.maxImageUpsample: 3.0\n"));

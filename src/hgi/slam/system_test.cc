@@ -8,6 +8,7 @@
 #include "hgi/slam/mapping/local_mapping.h"
 #include "hgi/slam/system.h"
 #include "hgi/slam/testing/box_world.h"
+#include "hgi/slam/testing/frames_as_they_are.h"
 
 namespace hgi::slam {
 namespace {
@@ -23,7 +24,7 @@ struct RunResult {
 // Frame i of the run shows ground-truth pose truth[i] (a black image when the pose is null).
 RunResult RunSystem(const std::vector<std::optional<geometry::SE3>>& truth, bool sequential,
                     const geometry::PinholeCamera& cam = testing::TestCamera(),
-                    const SlamSettings& settings = {}) {
+                    const SlamSettings& settings = testing::FramesAsTheyAre()) {
   static const testing::BoxWorld world;
   RunResult out;
   System system(cam, settings, SystemOptions{sequential});

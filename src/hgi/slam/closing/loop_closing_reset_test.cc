@@ -20,6 +20,7 @@
 #include "hgi/slam/system.h"
 #include "hgi/slam/testing/box_world.h"
 #include "hgi/slam/testing/small_loop.h"
+#include "hgi/slam/testing/frames_as_they_are.h"
 
 namespace hgi::slam {
 namespace {
@@ -133,7 +134,7 @@ TEST(LoopClosingReset, TrackingLostEarlyResetsLoopClosingToo) {
   sim_settings.threads = 1;
   const sim::Simulator sim(sim::MakeShapeTrajectory(testing::SmallLoop()), testing::HalfKitti(), sim_settings);
   auto log = std::make_shared<SourceLog>();
-  System system(testing::HalfKitti(), SlamSettings{}, SystemOptions{false}, nullptr,
+  System system(testing::HalfKitti(), testing::FramesAsTheyAre(), SystemOptions{false}, nullptr,
                 std::make_unique<RecordingSource>(log));
   auto context = sim.makeContext();
   const auto& truth = sim.groundTruth().poses;

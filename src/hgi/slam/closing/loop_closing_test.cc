@@ -16,6 +16,7 @@
 #include "hgi/slam/place/bow_place_recognizer.h"
 #include "hgi/slam/system.h"
 #include "hgi/slam/testing/small_loop.h"
+#include "hgi/slam/testing/frames_as_they_are.h"
 
 namespace hgi::slam {
 namespace {
@@ -68,7 +69,7 @@ LoopRun RunLoop(bool close_loops, std::size_t frames, bool sequential = true) {
   auto place = std::make_unique<BowPlaceRecognizer>(TestVocabulary(), TestBowSettings());
   std::unique_ptr<LoopCandidateSource> source;
   if (close_loops) source = std::make_unique<OrbLoopSource>(*place);
-  r.system = std::make_unique<System>(HalfKitti(), SlamSettings{}, SystemOptions{sequential},
+  r.system = std::make_unique<System>(HalfKitti(), testing::FramesAsTheyAre(), SystemOptions{sequential},
                                       std::move(place), std::move(source));
   auto context = r.sim->makeContext();
   r.frames = std::min(frames, r.sim->frameCount());

@@ -30,6 +30,7 @@
 #include "hgi/slam/system.h"
 #include "hgi/slam/testing/small_loop.h"
 #include "hgi/slam/testing/box_world.h"
+#include "hgi/slam/testing/frames_as_they_are.h"
 
 namespace hgi::slam {
 namespace {
@@ -361,7 +362,7 @@ HgiRun RunWithHgi(std::size_t frames) {
                                                  loop::UsesOrbFeatures(
                                                      loop_settings.verification().features)),
       loop::CreateLoopDetector(loop::LoopMode::kHgi, loop_settings, vocabularies), HgiThreadSettings{});
-  r.system = std::make_unique<System>(HalfKitti(), SlamSettings{}, SystemOptions{true}, std::move(place),
+  r.system = std::make_unique<System>(HalfKitti(), testing::FramesAsTheyAre(), SystemOptions{true}, std::move(place),
                                       std::move(orb), std::move(hgi));
   auto context = r.sim->makeContext();
   const auto& truth = r.sim->groundTruth().poses;

@@ -7,6 +7,7 @@
 #include "hgi/slam/place/descriptor_place_recognizer.h"
 #include "hgi/slam/system.h"
 #include "hgi/slam/testing/box_world.h"
+#include "hgi/slam/testing/frames_as_they_are.h"
 
 namespace hgi::slam {
 namespace {
@@ -40,7 +41,7 @@ std::shared_ptr<const bow::OrbVocabulary> TestVocabulary(const testing::BoxWorld
 TEST(BowPlaceRecognizer, RelocalisesAfterADroppedStretchOfFrames) {
   static const testing::BoxWorld world;
   const auto cam = testing::TestCamera();
-  System system(cam, SlamSettings{}, SystemOptions{true},
+  System system(cam, testing::FramesAsTheyAre(), SystemOptions{true},
                 std::make_unique<BowPlaceRecognizer>(TestVocabulary(world), TestSettings()));
   EXPECT_NE(system.place().name().find("bag of words"), std::string::npos);
   // Forward 80 frames, five covered frames, then back at frame 50's pose driving on.
