@@ -1,11 +1,14 @@
 // ORB extraction time (ORB-SLAM distribution, 2000 features) at half and full KITTI size,
 // with each sub-pixel refinement (third argument: 0 none, 1 fast, 2 harris).
 // Uses a real KITTI frame when HGI_DATA is set, else a synthetic textured image.
+// OpenCV runs on one thread here, so that the CPU time counts the resizing and smoothing that
+// its thread pool would otherwise do outside the measured thread.
 #include <benchmark/benchmark.h>
 
 #include <cstdlib>
 #include <filesystem>
 
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -29,6 +32,7 @@ cv::Mat Input(cv::Size size) {
 }
 
 void BM_OrbExtract(benchmark::State& state) {
+  cv::setNumThreads(1);
   const cv::Mat img = Input({static_cast<int>(state.range(0)), static_cast<int>(state.range(1))});
   hgi::feature::OrbSettings settings;
   settings.sub_pixel.score = static_cast<hgi::feature::SubPixelScore>(state.range(2));
@@ -43,6 +47,7 @@ void BM_OrbExtract(benchmark::State& state) {
 }
 BENCHMARK(BM_OrbExtract)
     ->ArgsProduct({{613}, {185}, {0, 1, 2}})
+    ->ArgsProduct({{920}, {278}, {0}})  // the automatic enlargement of the renders, 1.5
     ->ArgsProduct({{1226}, {370}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();

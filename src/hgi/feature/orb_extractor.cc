@@ -184,22 +184,39 @@ std::vector<cv::KeyPoint> OrbExtractor::detectLevel(const cv::Mat& img, int leve
   const int cols = std::max(1, width / kCellSize), rows = std::max(1, height / kCellSize);
   const int cell_w = static_cast<int>(std::ceil(static_cast<double>(width) / cols));
   const int cell_h = static_cast<int>(std::ceil(static_cast<double>(height) / rows));
-  // FAST needs a 3-pixel ring around each tested pixel, so cells overlap by that much.
+  // FAST needs a 3-pixel ring around each tested pixel, so the searched areas reach that far
+  // beyond the detection area.
   constexpr int kFastRadius = 3;
+  // One pass over the whole level at the initial threshold: cv::FAST's vectorised loop works
+  // on rows far wider than a cell, and a corner's score and its non-maximum suppression at a
+  // threshold do not depend on where the search area ends, so this finds ORB-SLAM's per-cell
+  // corners (up to the suppression across cell borders) at a third of the cost on enlarged
+  // frames. Cells left empty are searched again at the minimum threshold, as ORB-SLAM does.
   std::vector<cv::KeyPoint> corners;
+  cv::FAST(img(cv::Range(min_y - kFastRadius, max_y + kFastRadius),
+               cv::Range(min_x - kFastRadius, max_x + kFastRadius)),
+           corners, settings_.initial_fast_threshold, true);
+  std::vector<char> cell_has_corner(static_cast<std::size_t>(rows * cols), 0);
+  for (auto& k : corners) {
+    k.pt.x += static_cast<float>(min_x - kFastRadius);
+    k.pt.y += static_cast<float>(min_y - kFastRadius);
+    const int c = std::min(static_cast<int>(k.pt.x - static_cast<float>(min_x)) / cell_w, cols - 1);
+    const int r = std::min(static_cast<int>(k.pt.y - static_cast<float>(min_y)) / cell_h, rows - 1);
+    cell_has_corner[static_cast<std::size_t>(r * cols + c)] = 1;
+  }
   std::vector<cv::KeyPoint> cell_corners;
   for (int r = 0; r < rows; ++r) {
     const int y0 = min_y + r * cell_h - kFastRadius;
     if (y0 >= max_y - kFastRadius) continue;
     const int y1 = std::min(min_y + (r + 1) * cell_h + kFastRadius, max_y + kFastRadius);
     for (int c = 0; c < cols; ++c) {
+      if (cell_has_corner[static_cast<std::size_t>(r * cols + c)]) continue;
       const int x0 = min_x + c * cell_w - kFastRadius;
       if (x0 >= max_x - kFastRadius) continue;
       const int x1 = std::min(min_x + (c + 1) * cell_w + kFastRadius, max_x + kFastRadius);
-      const cv::Mat cell = img(cv::Range(y0, y1), cv::Range(x0, x1));
       cell_corners.clear();
-      cv::FAST(cell, cell_corners, settings_.initial_fast_threshold, true);
-      if (cell_corners.empty()) cv::FAST(cell, cell_corners, settings_.min_fast_threshold, true);
+      cv::FAST(img(cv::Range(y0, y1), cv::Range(x0, x1)), cell_corners,
+               settings_.min_fast_threshold, true);
       for (auto& k : cell_corners) {
         k.pt.x += static_cast<float>(x0);
         k.pt.y += static_cast<float>(y0);
