@@ -65,6 +65,14 @@ class KeyFrame : public std::enable_shared_from_this<KeyFrame> {
   void replaceMapPoint(std::size_t index, const std::shared_ptr<MapPoint>& point);
   std::shared_ptr<MapPoint> mapPoint(std::size_t index) const;
   std::vector<std::shared_ptr<MapPoint>> mapPoints() const;
+  /// Calls f(point) for each slot (null where unmatched) under the keyframe's lock, without
+  /// the copy mapPoints() makes (tracking gathers the local map's points every frame); f must
+  /// not call back into this keyframe or lock a map point.
+  template <class F>
+  void forEachMapPoint(F&& f) const {
+    std::lock_guard lock(features_mutex_);
+    for (const auto& point : map_points_) f(point);
+  }
   /// Good map points observed by at least `min_observations` keyframes.
   int trackedMapPoints(int min_observations) const;
   /// Depth below which a fraction q of the points lie (q = 2: the median).

@@ -8,6 +8,12 @@
 
 namespace hgi::slam {
 
+namespace {
+// The detection range widened by ORB-SLAM's 0.8 and 1.2 factors (scale prediction tolerance).
+constexpr float kNearTolerance = 0.8f;
+constexpr float kFarTolerance = 1.2f;
+}  // namespace
+
 bool KeyFrameIdLess::operator()(const std::shared_ptr<KeyFrame>& a,
                                 const std::shared_ptr<KeyFrame>& b) const {
   return a->id < b->id;
@@ -38,13 +44,12 @@ Eigen::Vector3d MapPoint::normal() const {
 
 float MapPoint::minDistance() const {
   std::lock_guard lock(position_mutex_);
-  // Detection range widened by ORB-SLAM's 0.8 factor (scale prediction tolerance).
-  return 0.8f * min_distance_;
+  return kNearTolerance * min_distance_;
 }
 
 float MapPoint::maxDistance() const {
   std::lock_guard lock(position_mutex_);
-  return 1.2f * max_distance_;
+  return kFarTolerance * max_distance_;
 }
 
 int MapPoint::predictLevel(float distance, const CameraGeometry& camera) const {
@@ -54,6 +59,12 @@ int MapPoint::predictLevel(float distance, const CameraGeometry& camera) const {
     max_distance = max_distance_;
   }
   return camera.predictLevel(distance, max_distance);
+}
+
+MapPoint::ViewGeometry MapPoint::viewGeometry() const {
+  std::lock_guard lock(position_mutex_);
+  return {position_, normal_, kNearTolerance * min_distance_, kFarTolerance * max_distance_,
+          max_distance_};
 }
 
 void MapPoint::addObservation(const std::shared_ptr<KeyFrame>& keyframe, std::size_t index) {

@@ -43,10 +43,28 @@ class MapPoint {
   /// Pyramid level at which a camera at `distance` would detect the point.
   int predictLevel(float distance, const CameraGeometry& camera) const;
 
+  /// What the frustum test needs, read under one lock (tracking tests every local-map point
+  /// each frame): position, normal, the widened detection range of minDistance() and
+  /// maxDistance(), and the level the point would be seen at from `distance`.
+  struct ViewGeometry {
+    Eigen::Vector3d position, normal;
+    float min_distance = 0, max_distance = 0;
+    float level_max_distance = 0;  ///< unwidened, for CameraGeometry::predictLevel
+  };
+  ViewGeometry viewGeometry() const;
+
   void addObservation(const std::shared_ptr<KeyFrame>& keyframe, std::size_t index);
   /// Removes the observation; a point left with fewer than two observations is erased.
   void eraseObservation(const std::shared_ptr<KeyFrame>& keyframe, Map& map);
   Observations observations() const;
+  /// Calls f(keyframe, index) for each observation under the point's lock, without the copy
+  /// observations() makes (tracking visits every matched point's observations each frame);
+  /// f must not call back into this point.
+  template <class F>
+  void forEachObservation(F&& f) const {
+    std::lock_guard lock(features_mutex_);
+    for (const auto& [keyframe, index] : observations_) f(keyframe, index);
+  }
   int numObservations() const;
   /// Keypoint index in `keyframe`, or -1.
   int indexIn(const std::shared_ptr<KeyFrame>& keyframe) const;

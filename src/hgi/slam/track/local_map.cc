@@ -1,6 +1,7 @@
 #include "hgi/slam/track/local_map.h"
 
-#include <map>
+#include <algorithm>
+#include <unordered_map>
 
 #include "hgi/slam/data/frame.h"
 #include "hgi/slam/data/keyframe.h"
@@ -20,8 +21,10 @@ void LocalMap::set(std::vector<std::shared_ptr<KeyFrame>> keyframes,
 }
 
 std::shared_ptr<KeyFrame> LocalMap::update(Frame& frame, const TrackingSettings& settings) {
-  // Keyframes observing the frame's points, with how many of them each sees.
-  std::map<std::shared_ptr<KeyFrame>, int, KeyFrameIdLess> votes;
+  // Keyframes observing the frame's points, with how many of them each sees; counted by
+  // address, then ordered by id so that runs are reproducible.
+  std::unordered_map<const KeyFrame*, int> votes;
+  std::vector<std::shared_ptr<KeyFrame>> voters;
   for (std::size_t i = 0; i < frame.map_points.size(); ++i) {
     auto& point = frame.map_points[i];
     if (!point) continue;
@@ -29,16 +32,20 @@ std::shared_ptr<KeyFrame> LocalMap::update(Frame& frame, const TrackingSettings&
       point.reset();
       continue;
     }
-    for (const auto& [kf, index] : point->observations()) ++votes[kf];
+    point->forEachObservation([&](const std::shared_ptr<KeyFrame>& kf, std::size_t) {
+      if (votes[kf.get()]++ == 0) voters.push_back(kf);
+    });
   }
-  if (votes.empty()) return nullptr;
+  if (voters.empty()) return nullptr;
+  std::sort(voters.begin(), voters.end(), KeyFrameIdLess{});
 
   const std::uint64_t tag = frame.id + 1;  // marks are 0 when unset
   keyframes_.clear();
   int max_votes = 0;
   std::shared_ptr<KeyFrame> reference;
-  for (const auto& [kf, count] : votes) {
+  for (const auto& kf : voters) {
     if (kf->isBad()) continue;
+    const int count = votes[kf.get()];
     if (count > max_votes) {
       max_votes = count;
       reference = kf;
@@ -66,12 +73,16 @@ std::shared_ptr<KeyFrame> LocalMap::update(Frame& frame, const TrackingSettings&
 
   points_.clear();
   for (const auto& kf : keyframes_) {
-    for (const auto& point : kf->mapPoints()) {
-      if (!point || point->track_reference_for_frame == tag || point->isBad()) continue;
+    kf->forEachMapPoint([&](const std::shared_ptr<MapPoint>& point) {
+      if (!point || point->track_reference_for_frame == tag) return;
       point->track_reference_for_frame = tag;
       points_.push_back(point);
-    }
+    });
   }
+  // Outside the keyframes' locks: isBad takes the point's.
+  points_.erase(std::remove_if(points_.begin(), points_.end(),
+                               [](const auto& point) { return point->isBad(); }),
+                points_.end());
   return reference;
 }
 
@@ -90,19 +101,20 @@ std::vector<ProjectedPoint> LocalMap::pointsInView(Frame& frame, float min_view_
   std::vector<ProjectedPoint> out;
   for (const auto& point : points_) {
     if (point->track_last_seen_frame == seen || point->isBad()) continue;
-    const Eigen::Vector3d p_w = point->position();
-    const Eigen::Vector3d p_c = R_cw * p_w + t_cw;
+    const MapPoint::ViewGeometry view = point->viewGeometry();
+    const Eigen::Vector3d p_c = R_cw * view.position + t_cw;
     if (p_c.z() <= 0) continue;
     const Eigen::Vector2d uv = camera.project(p_c);
     const auto u = static_cast<float>(uv.x()), v = static_cast<float>(uv.y());
     if (!camera.inImage(u, v)) continue;
-    const Eigen::Vector3d ray = p_w - center;
+    const Eigen::Vector3d ray = view.position - center;
     const auto distance = static_cast<float>(ray.norm());
-    if (distance < point->minDistance() || distance > point->maxDistance()) continue;
-    const auto view_cos = static_cast<float>(ray.dot(point->normal()) / distance);
+    if (distance < view.min_distance || distance > view.max_distance) continue;
+    const auto view_cos = static_cast<float>(ray.dot(view.normal) / distance);
     if (view_cos < min_view_cos) continue;
     point->increaseVisible();
-    out.push_back({point, u, v, point->predictLevel(distance, camera), view_cos});
+    out.push_back(
+        {point, u, v, camera.predictLevel(distance, view.level_max_distance), view_cos});
   }
   return out;
 }
