@@ -9,6 +9,7 @@
 #include "hgi/slam/mapping/local_mapping.h"
 #include "hgi/slam/system.h"
 #include "hgi/slam/testing/box_world.h"
+#include "hgi/slam/testing/frames_as_they_are.h"
 
 namespace hgi::slam {
 namespace {
@@ -28,7 +29,7 @@ struct RunResult {
 // world_of[i], when given and not null, is the world frame i is rendered in (the box by default).
 RunResult RunSystem(const std::vector<std::optional<geometry::SE3>>& truth, bool sequential,
                     const geometry::PinholeCamera& cam = testing::TestCamera(),
-                    const SlamSettings& settings = {},
+                    const SlamSettings& settings = testing::FramesAsTheyAre(),
                     const std::vector<const testing::BoxWorld*>& world_of = {}) {
   static const testing::BoxWorld box;
   RunResult out;
@@ -108,7 +109,7 @@ TEST(System, RelocalisesAfterADroppedStretchOfFrames) {
   for (int i = 50; i < 80; ++i) truth.emplace_back(path[static_cast<std::size_t>(i)]);
   // At the sequence's 10 fps the map's 20-odd keyframes exceed mMaxFrames (10): the
   // relocalisation goes through its 10-frame trial and must be trusted.
-  SlamSettings settings;
+  SlamSettings settings = testing::FramesAsTheyAre();
   settings.fps = 10;
   const RunResult r = RunSystem(truth, true, testing::TestCamera(), settings);
   EXPECT_GE(r.relocalizations, 1);
@@ -144,7 +145,7 @@ TEST(System, WithdrawsARelocalisationInANeverMappedPlace) {
     world_of.push_back(&elsewhere);
   }
   for (const int trial : {0, 5}) {
-    SlamSettings settings;
+    SlamSettings settings = testing::FramesAsTheyAre();
     settings.fps = 10;  // mMaxFrames 10: the map's 20-odd keyframes get a trial
     settings.relocalization.trial_frames = trial;
     const RunResult r = RunSystem(truth, true, testing::TestCamera(), settings, world_of);
