@@ -71,6 +71,7 @@ run_row() {  # input, row folder name, row label: one run per mode
     rm -rf "$dir"
     mkdir -p "$dir"
     echo "== $label, --loop $mode"
+    git rev-parse --short HEAD >"$dir/commit.txt" 2>/dev/null || true  # the binary's source, for the tables
     if /usr/bin/time -f "%e s wall, %U s user, %S s system, %M KB peak" -o "$dir/cpu_time.txt" \
       nice -n 10 "$hgi" run "$input" --vocabulary "$vocab/orb.hgivoc" --loop "$mode" \
       --out "$dir" "${sequential[@]}" "${max_frames[@]}" "${extra[@]}" "${run_args[@]}" \
