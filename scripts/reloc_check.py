@@ -18,18 +18,10 @@ import csv
 import math
 import os
 
+from kitti_poses import positions as read_positions
+
 FALSE_DISTANCE_M = 10.0
 ACCEPTED = {"accepted", "trusted", "withdrawn", "lost_in_local_map"}
-
-
-def read_positions(path):
-    out = []
-    with open(path) as f:
-        for line in f:
-            v = [float(x) for x in line.split()]
-            if len(v) == 12:
-                out.append((v[3], v[7], v[11]))
-    return out
 
 
 def dist(a, b):

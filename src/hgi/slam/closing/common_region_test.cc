@@ -11,89 +11,26 @@
 #include "hgi/slam/data/map_point.h"
 #include "hgi/slam/place/descriptor_place_recognizer.h"
 #include "hgi/slam/testing/box_world.h"
+#include "hgi/slam/testing/synthetic_keyframes.h"
 
 namespace hgi::slam {
 namespace {
 
-std::shared_ptr<const CameraGeometry> Camera() {
-  static const feature::OrbExtractor extractor;
-  return CameraGeometry::Create(testing::TestCamera(), extractor);
-}
-
-using Descriptors = std::vector<cv::Mat>;  // one 1x32 row per scene point
-
-Descriptors RandomDescriptors(std::size_t n, std::mt19937& rng) {
-  std::uniform_int_distribution<int> byte(0, 255);
-  Descriptors out;
-  for (std::size_t i = 0; i < n; ++i) {
-    cv::Mat d(1, 32, CV_8U);
-    for (int b = 0; b < 32; ++b) d.at<std::uint8_t>(0, b) = static_cast<std::uint8_t>(byte(rng));
-    out.push_back(d);
-  }
-  return out;
-}
-
-// The same texture seen again: `bits` random bits of each descriptor flipped.
-Descriptors Flipped(const Descriptors& in, int bits, std::mt19937& rng) {
-  std::uniform_int_distribution<int> bit(0, 255);
-  Descriptors out;
-  for (const auto& d : in) {
-    cv::Mat c = d.clone();
-    for (int k = 0; k < bits; ++k) {
-      const int b = bit(rng);
-      c.at<std::uint8_t>(0, b / 8) ^= static_cast<std::uint8_t>(1 << (b % 8));
-    }
-    out.push_back(c);
-  }
-  return out;
-}
-
-// A keyframe at T_cw with one keypoint at the projection of each scene point, carrying the
-// given descriptor.
-std::shared_ptr<KeyFrame> Observe(Map& map, const std::vector<Eigen::Vector3d>& points,
-                                  const Descriptors& descriptors, const geometry::SE3& T_cw) {
-  const auto cam = Camera();
-  feature::OrbFeatures f;
-  f.descriptors = cv::Mat(static_cast<int>(points.size()), 32, CV_8U);
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    const Eigen::Vector2d px = cam->project(T_cw * points[i]);
-    f.keypoints.emplace_back(cv::Point2f(static_cast<float>(px.x()), static_cast<float>(px.y())),
-                             31.0f, 0.f, 0.f, 0);
-    descriptors[i].copyTo(f.descriptors.row(static_cast<int>(i)));
-  }
-  Frame frame(map.newKeyFrameId(), 0, f, cam);
-  frame.T_cw = T_cw;
-  auto kf = std::make_shared<KeyFrame>(frame.id, frame);
-  map.addKeyFrame(kf);
-  return kf;
-}
-
-// Map points at `points`, observed by every keyframe of `kfs` at the same keypoint index.
-std::vector<std::shared_ptr<MapPoint>> Triangulated(Map& map,
-                                                    const std::vector<Eigen::Vector3d>& points,
-                                                    const std::vector<std::shared_ptr<KeyFrame>>& kfs) {
-  std::vector<std::shared_ptr<MapPoint>> out;
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    auto p = std::make_shared<MapPoint>(map.newMapPointId(), points[i], kfs.front());
-    for (const auto& kf : kfs) {
-      kf->addMapPoint(p, i);
-      p->addObservation(kf, i);
-    }
-    p->computeDistinctiveDescriptor();
-    p->updateNormalAndDepth();
-    map.addMapPoint(p);
-    out.push_back(p);
-  }
-  for (const auto& kf : kfs) kf->updateConnections();
-  return out;
-}
+using testing::Camera;
+using testing::Descriptors;
+using testing::Flipped;
+using testing::Observe;
+using testing::RandomDescriptors;
+using testing::Triangulated;
 
 std::vector<Eigen::Vector3d> Slice(const std::vector<Eigen::Vector3d>& v, std::size_t from,
                                    std::size_t to) {
-  return {v.begin() + static_cast<std::ptrdiff_t>(from), v.begin() + static_cast<std::ptrdiff_t>(to)};
+  return {v.begin() + static_cast<std::ptrdiff_t>(from),
+          v.begin() + static_cast<std::ptrdiff_t>(to)};
 }
 Descriptors Slice(const Descriptors& v, std::size_t from, std::size_t to) {
-  return {v.begin() + static_cast<std::ptrdiff_t>(from), v.begin() + static_cast<std::ptrdiff_t>(to)};
+  return {v.begin() + static_cast<std::ptrdiff_t>(from),
+          v.begin() + static_cast<std::ptrdiff_t>(to)};
 }
 
 // A first pass of three keyframes A, B, C along a street of 90 points: A sees points 0-39, B
@@ -122,8 +59,8 @@ void MakeSpreadRevisit(SpreadRevisit& r) {
   // One map point per scene point, observed by each keyframe that sees it.
   for (std::size_t i = 0; i < points.size(); ++i) {
     auto p = std::make_shared<MapPoint>(r.map.newMapPointId(), points[i], i < 40 ? r.a : r.b);
-    for (const auto& [kf, from, to] : {std::tuple{r.a, 0u, 40u}, std::tuple{r.b, 25u, 65u},
-                                       std::tuple{r.c, 50u, 90u}}) {
+    for (const auto& [kf, from, to] :
+         {std::tuple{r.a, 0u, 40u}, std::tuple{r.b, 25u, 65u}, std::tuple{r.c, 50u, 90u}}) {
       if (i < from || i >= to) continue;
       kf->addMapPoint(p, i - from);
       p->addObservation(kf, i - from);

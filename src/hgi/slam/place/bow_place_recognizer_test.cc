@@ -108,8 +108,7 @@ TEST(BowPlaceRecognizer, KeyFrameMatchingFindsMostExhaustiveMatches) {
   for (std::uint64_t seed = 2; seed <= kTrees; ++seed) {
     auto other_kf = std::make_shared<KeyFrame>(0, f0);
     for (std::size_t i = 0; i < other_kf->size(); ++i)
-      other_kf->addMapPoint(std::make_shared<MapPoint>(i, Eigen::Vector3d(0, 0, 1), other_kf),
-                            i);
+      other_kf->addMapPoint(std::make_shared<MapPoint>(i, Eigen::Vector3d(0, 0, 1), other_kf), i);
     const BowPlaceRecognizer other(TrainTestVocabulary(world, seed), TestSettings());
     other.describe(*other_kf);
     Frame c(1, 0.1, features, geometry);
@@ -117,9 +116,10 @@ TEST(BowPlaceRecognizer, KeyFrameMatchingFindsMostExhaustiveMatches) {
   }
   std::nth_element(per_tree.begin(), per_tree.begin() + kTrees / 2, per_tree.end());
   const int median = per_tree[kTrees / 2];
-  std::printf("keyframe-to-frame matches: %d with the vocabulary (median of %d trees %d), %d "
-              "exhaustive\n",
-              with_bow, static_cast<int>(kTrees), median, exhaustive);
+  std::printf(
+      "keyframe-to-frame matches: %d with the vocabulary (median of %d trees %d), %d "
+      "exhaustive\n",
+      with_bow, static_cast<int>(kTrees), median, exhaustive);
   EXPECT_GT(median, exhaustive / 3);
   // A match is right when the keyframe keypoint's scene point projects onto the frame keypoint.
   const auto precision = [&](const Frame& frame) {

@@ -113,8 +113,7 @@ std::vector<ProjectedPoint> LocalMap::pointsInView(Frame& frame, float min_view_
     const auto view_cos = static_cast<float>(ray.dot(view.normal) / distance);
     if (view_cos < min_view_cos) continue;
     point->increaseVisible();
-    out.push_back(
-        {point, u, v, camera.predictLevel(distance, view.level_max_distance), view_cos});
+    out.push_back({point, u, v, camera.predictLevel(distance, view.level_max_distance), view_cos});
   }
   return out;
 }
