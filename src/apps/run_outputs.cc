@@ -5,6 +5,9 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
+#include <sstream>
+#include <string>
 
 #include <spdlog/spdlog.h>
 #include <nlohmann/json.hpp>
@@ -26,6 +29,32 @@ namespace {
 
 // docs/SLAM.md's rule for a false loop: its two frames more than 10 m apart by ground truth.
 constexpr double kFalseLoopDistanceM = 10.0;
+
+// The ground-truth distance between two frames of the sequence, when it has per-frame ground
+// truth (docs/SLAM.md judges loops and relocalisations by it).
+class GroundTruthDistance {
+ public:
+  explicit GroundTruthDistance(io::FrameSource& source)
+      : gt_(source.groundTruth()),
+        per_frame_(!gt_.empty() && source.groundTruthFrames().size() == source.size() &&
+                   gt_.poses.size() == source.size()) {}
+  std::optional<double> operator()(std::size_t a, std::size_t b) const {
+    if (!per_frame_ || a >= gt_.poses.size() || b >= gt_.poses.size()) return std::nullopt;
+    return (gt_.poses[a].pose.translation() - gt_.poses[b].pose.translation()).norm();
+  }
+
+ private:
+  const io::Trajectory& gt_;
+  bool per_frame_;
+};
+
+// The distance as a CSV field: empty without ground truth.
+std::string CsvField(const std::optional<double>& distance) {
+  if (!distance) return {};
+  std::ostringstream field;
+  field << *distance;
+  return field.str();
+}
 
 io::Trajectory ToTrajectory(const std::vector<slam::TrajectoryPoint>& points, bool with_lost) {
   io::Trajectory t;
@@ -63,9 +92,7 @@ void WriteRelocalizations(const std::string& path,
                           io::FrameSource& source) {
   std::ofstream out(path);
   if (!out) throw InputError(path, "cannot write");
-  const auto& gt = source.groundTruth();
-  const bool with_gt = !gt.empty() && source.groundTruthFrames().size() == source.size() &&
-                       gt.poses.size() == source.size();
+  const GroundTruthDistance true_distance(source);
   out << "frame,keyframe,keyframe_frame,rank,candidates,bow_matches,pnp_inliers,"
          "optimised_inliers,final_inliers,local_map_inliers,outcome,ground_truth_distance_m\n";
   for (const auto& a : attempts) {
@@ -73,11 +100,7 @@ void WriteRelocalizations(const std::string& path,
         << a.candidates << ',' << a.bow_matches << ',' << a.pnp_inliers << ','
         << a.optimised_inliers << ',' << a.final_inliers << ',' << a.local_map_inliers << ','
         << a.outcome << ',';
-    if (with_gt && a.frame_id < gt.poses.size() && a.keyframe_frame < gt.poses.size())
-      out << (gt.poses[a.frame_id].pose.translation() -
-              gt.poses[a.keyframe_frame].pose.translation())
-                 .norm();
-    out << '\n';
+    out << CsvField(true_distance(a.frame_id, a.keyframe_frame)) << '\n';
   }
 }
 
@@ -108,18 +131,9 @@ std::optional<AteReport> ComputeRunAte(const io::Trajectory& estimate, io::Frame
 // Ground-truth distance of each loop's two frames, when the sequence has per-frame ground truth.
 std::vector<std::optional<double>> LoopGroundTruthDistances(
     const std::vector<slam::LoopRecord>& loops, io::FrameSource& source) {
-  const auto& gt = source.groundTruth();
-  const bool with_gt = !gt.empty() && source.groundTruthFrames().size() == source.size() &&
-                       gt.poses.size() == source.size();
+  const GroundTruthDistance true_distance(source);
   std::vector<std::optional<double>> distances;
-  for (const auto& l : loops) {
-    if (with_gt && l.query_frame < gt.poses.size() && l.matched_frame < gt.poses.size())
-      distances.push_back((gt.poses[l.query_frame].pose.translation() -
-                           gt.poses[l.matched_frame].pose.translation())
-                              .norm());
-    else
-      distances.push_back(std::nullopt);
-  }
+  for (const auto& l : loops) distances.push_back(true_distance(l.query_frame, l.matched_frame));
   return distances;
 }
 
@@ -129,15 +143,16 @@ void WriteLoops(const std::string& path, const std::vector<slam::LoopRecord>& lo
   std::ofstream out(path);
   if (!out) throw InputError(path, "cannot write");
   out << "query_keyframe,matched_keyframe,query_frame,matched_frame,query_timestamp,bow_matches,"
-         "sim3_inliers,projected_matches,scale,correction_moved,keyframe_path,correction_ms,essential_graph_ms,essential_nodes,"
+         "sim3_inliers,projected_matches,scale,correction_moved,keyframe_path,correction_ms,"
+         "essential_graph_ms,essential_nodes,"
          "essential_edges,source,ground_truth_distance_m\n";
   for (std::size_t i = 0; i < loops.size(); ++i) {
     const auto& l = loops[i];
     out << l.query_keyframe << ',' << l.matched_keyframe << ',' << l.query_frame << ','
         << l.matched_frame << ',' << std::fixed << l.query_timestamp << ',' << l.bow_matches << ','
-        << l.sim3_inliers << ',' << l.projected_matches << ',' << l.scale << ','
-        << l.correction_m << ',' << l.travel << ',' << l.correction_ms << ',' << l.essential_graph_ms << ',' << l.essential_nodes << ','
-        << l.essential_edges << ',' << l.source << ',';
+        << l.sim3_inliers << ',' << l.projected_matches << ',' << l.scale << ',' << l.correction_m
+        << ',' << l.travel << ',' << l.correction_ms << ',' << l.essential_graph_ms << ','
+        << l.essential_nodes << ',' << l.essential_edges << ',' << l.source << ',';
     if (distances[i]) out << *distances[i];
     out << '\n';
   }
@@ -151,13 +166,12 @@ void WriteLoopCandidates(const std::string& path,
                          io::FrameSource& source) {
   std::ofstream out(path);
   if (!out) throw InputError(path, "cannot write");
-  const auto& gt = source.groundTruth();
-  const bool with_gt = !gt.empty() && source.groundTruthFrames().size() == source.size() &&
-                       gt.poses.size() == source.size();
+  const GroundTruthDistance true_distance(source);
   out << "query_keyframe,matched_keyframe,query_frame,matched_frame,score,source,bow_matches,"
          "bow_matches_covisibles,reference_frame,guided_matches,failed_optimisations,sim3_inliers,"
          "projected_matches,correction_moved,keyframe_path,"
-         "scale,rotation_deg,covisible_verified,covisible_matches,outcome,ground_truth_distance_m\n";
+         "scale,rotation_deg,covisible_verified,covisible_matches,outcome,ground_truth_distance_"
+         "m\n";
   for (const auto& r : records) {
     out << r.query_keyframe << ',' << r.matched_keyframe << ',' << r.query_frame << ','
         << r.matched_frame << ',' << r.score << ',' << r.source << ',' << r.bow_matches << ','
@@ -168,11 +182,7 @@ void WriteLoopCandidates(const std::string& path,
     for (std::size_t i = 0; i < r.covisible_matches.size(); ++i)
       out << (i ? ";" : "") << r.covisible_matches[i];
     out << ',' << r.outcome << ',';
-    if (with_gt && r.query_frame < gt.poses.size() && r.matched_frame < gt.poses.size())
-      out << (gt.poses[r.query_frame].pose.translation() -
-              gt.poses[r.matched_frame].pose.translation())
-                 .norm();
-    out << '\n';
+    out << CsvField(true_distance(r.query_frame, r.matched_frame)) << '\n';
   }
 }
 
@@ -182,19 +192,14 @@ void WriteLoopQueries(const std::string& path, const std::vector<slam::LoopQuery
                       io::FrameSource& source) {
   std::ofstream out(path);
   if (!out) throw InputError(path, "cannot write");
-  const auto& gt = source.groundTruth();
-  const bool with_gt = !gt.empty() && source.groundTruthFrames().size() == source.size() &&
-                       gt.poses.size() == source.size();
+  const GroundTruthDistance true_distance(source);
   out << "query_keyframe,query_frame,keyframe,frame,shared_words,most_shared,score,min_score,"
          "accumulated,stage,ground_truth_distance_m\n";
   for (const auto& r : records) {
     out << r.query_keyframe << ',' << r.query_frame << ',' << r.keyframe << ',' << r.frame << ','
         << r.shared_words << ',' << r.most_shared << ',' << r.score << ',' << r.min_score << ','
         << r.accumulated << ',' << r.stage << ',';
-    if (with_gt && r.query_frame < gt.poses.size() && r.frame < gt.poses.size())
-      out << (gt.poses[r.query_frame].pose.translation() - gt.poses[r.frame].pose.translation())
-                 .norm();
-    out << '\n';
+    out << CsvField(true_distance(r.query_frame, r.frame)) << '\n';
   }
 }
 
@@ -207,21 +212,26 @@ void WriteHgiDiagnostics(const std::string& frames_path, const std::string& matc
   frames << "hgi_frame,timestamp,stored,accepted,match_frame,match_timestamp,score\n" << std::fixed;
   for (const auto& r : results.all()) {
     frames << r.frame << ',' << r.timestamp << ',' << r.stored << ',' << r.accepted << ',';
-    if (r.accepted) frames << r.match_frame << ',' << r.match_timestamp << ',' << r.score;
-    else frames << ",,";
+    if (r.accepted)
+      frames << r.match_frame << ',' << r.match_timestamp << ',' << r.score;
+    else
+      frames << ",,";
     frames << '\n';
   }
   if (!source) return;
   std::ofstream matches(matches_path);
   if (!matches) throw InputError(matches_path, "cannot write");
   matches << "query_keyframe,query_frame,query_timestamp,hgi_frame,match_frame,match_timestamp,"
-             "score,mapped,mapped_keyframe,mapped_frame,candidates\n" << std::fixed;
+             "score,mapped,mapped_keyframe,mapped_frame,candidates\n"
+          << std::fixed;
   for (const auto& h : source->handOns()) {
     matches << h.query_keyframe << ',' << h.query_frame << ',' << h.query_timestamp << ','
             << h.hgi_frame << ',' << h.match_frame << ',' << h.match_timestamp << ',' << h.score
             << ',' << h.mapped << ',';
-    if (h.mapped) matches << h.mapped_keyframe << ',' << h.mapped_frame;
-    else matches << ',';
+    if (h.mapped)
+      matches << h.mapped_keyframe << ',' << h.mapped_frame;
+    else
+      matches << ',';
     matches << ',' << h.candidates << '\n';
   }
 }
@@ -249,10 +259,10 @@ nlohmann::json PerThreadMeans(const slam::Tracking& tracking, const slam::LocalM
 }
 
 // Positions of the two frames of each loop on the aligned estimate, for the top view.
-std::vector<report::LoopSegment> LoopSegments(
-    const std::vector<slam::LoopRecord>& loops,
-    const std::vector<std::optional<double>>& distances,
-    const std::vector<slam::TrajectoryPoint>& frames, const geometry::Sim3& alignment) {
+std::vector<report::LoopSegment> LoopSegments(const std::vector<slam::LoopRecord>& loops,
+                                              const std::vector<std::optional<double>>& distances,
+                                              const std::vector<slam::TrajectoryPoint>& frames,
+                                              const geometry::Sim3& alignment) {
   std::map<std::uint64_t, Eigen::Vector3d> position;
   for (const auto& p : frames) position[p.frame_id] = alignment * p.T_wc.translation();
   std::vector<report::LoopSegment> segments;
@@ -260,8 +270,8 @@ std::vector<report::LoopSegment> LoopSegments(
     const auto q = position.find(loops[i].query_frame);
     const auto m = position.find(loops[i].matched_frame);
     if (q == position.end() || m == position.end()) continue;
-    segments.push_back({q->second, m->second,
-                        !distances[i] || *distances[i] <= kFalseLoopDistanceM});
+    segments.push_back(
+        {q->second, m->second, !distances[i] || *distances[i] <= kFalseLoopDistanceM});
   }
   return segments;
 }
@@ -375,8 +385,10 @@ std::optional<AteReport> WriteRunOutputs(const std::string& dir, const slam::Sys
     WriteLoops(file("loops.csv"), loops, distances);
     WriteLoopCandidates(file("loop_candidates.csv"), closing->candidateRecords(), source);
     const auto queries = closing->queryRecords();
-    if (!queries.empty()) WriteLoopQueries(file("loop_queries.csv"), queries, source);
-    else fs::remove(file("loop_queries.csv"), ec);
+    if (!queries.empty())
+      WriteLoopQueries(file("loop_queries.csv"), queries, source);
+    else
+      fs::remove(file("loop_queries.csv"), ec);
   } else {
     fs::remove(file("loop_queries.csv"), ec);
     fs::remove(file("loops.csv"), ec);  // an earlier run's loops must not pass for this run's
@@ -457,7 +469,8 @@ std::optional<AteReport> WriteRunOutputs(const std::string& dir, const slam::Sys
       int from_hgi = 0;
       for (const auto& l : closing->loops()) from_hgi += l.source == slam::kHgiSourceName;
       j["loops"]["accepted_from_hgi"] = from_hgi;
-      j["loops"]["accepted_from_orb_fallback"] = static_cast<int>(closing->loops().size()) - from_hgi;
+      j["loops"]["accepted_from_orb_fallback"] =
+          static_cast<int>(closing->loops().size()) - from_hgi;
     }
   }
   j["sequential"] = summary.sequential;
@@ -498,17 +511,17 @@ std::optional<AteReport> WriteRunOutputs(const std::string& dir, const slam::Sys
   // estimate otherwise; a figure that cannot be drawn must not lose the files above.
   const std::string top_view = file("trajectory_top_view.png");
   // A short title that fits the figure: the sequence folder's name and layout.
-  const std::string name = fs::path(summary.sequence).lexically_normal().filename().empty()
-                               ? fs::path(summary.sequence).lexically_normal().parent_path().filename().string()
-                               : fs::path(summary.sequence).lexically_normal().filename().string();
+  const std::string name =
+      fs::path(summary.sequence).lexically_normal().filename().empty()
+          ? fs::path(summary.sequence).lexically_normal().parent_path().filename().string()
+          : fs::path(summary.sequence).lexically_normal().filename().string();
   const std::string title = name + " (" + summary.layout + "), --loop " + summary.loop_mode;
   try {
     if (ate) {
-      report::SaveTrajectoryTopViewWithLoops(
-          top_view, ate->reference, ate->aligned_estimate,
-          LoopSegments(loops, distances, frames, ate->alignment),
-          title + ": ground truth and aligned estimate", "ground truth",
-          "estimate (Sim(3)-aligned)");
+      report::SaveTrajectoryTopViewWithLoops(top_view, ate->reference, ate->aligned_estimate,
+                                             LoopSegments(loops, distances, frames, ate->alignment),
+                                             title + ": ground truth and aligned estimate",
+                                             "ground truth", "estimate (Sim(3)-aligned)");
     } else {
       report::SaveTrajectoryTopViewWithLoops(
           top_view, io::Trajectory{}, tracked,
