@@ -19,6 +19,13 @@ loops the run wrote (the temporal window counts stored frames, as the detectors 
   false best, verified (ranking)         a false candidate passed and was reported
   none of top N verified                 the reported candidate is false, none passed
 
+With --candidates RUN/MODE/candidates.csv (every verified candidate of every query, which
+`hgi_slam loops` writes) the queries lost at the verification are split by whether a true
+candidate was among the verified ones, "true in top N, failed verification (SP | ORB)" with
+the stage that rejected the best true one (the SuperPoint set's inliers, or the ORB set's),
+or "no true candidate in top N"; -v then shows the true candidates' SuperPoint-set inliers,
+ORB matches and ORB inliers.
+
 With -v every loop query is listed; false positives are always listed.
 """
 import argparse
@@ -39,8 +46,14 @@ def main():
     parser.add_argument("--min-travel", type=float, default=30.0)
     parser.add_argument("--min-inliers", type=int, default=30)
     parser.add_argument("--min-geometric-inliers", type=int, default=10)
+    parser.add_argument("--candidates", help="candidates.csv of the same run")
     parser.add_argument("-v", action="store_true")
     args = parser.parse_args()
+
+    checks = collections.defaultdict(list)  # query frame -> its verified candidates
+    if args.candidates:
+        for c in csv.DictReader(open(args.candidates)):
+            checks[int(c["query_frame"])].append(c)
 
     positions = kitti_poses.positions(args.poses)
     is_pair = kitti_poses.loop_pair_rule(positions, args.min_gap, args.min_travel, args.radius)
@@ -74,10 +87,24 @@ def main():
                      "true best, failed verification")
             else:
                 c = "false best, verified (ranking)" if eligible else "none of top N verified"
+            detail = ""
+            if args.candidates and c in ("none of top N verified", "true best, failed verification",
+                                         "false best, verified (ranking)"):
+                true_checks = [x for x in checks[i] if is_pair(i, int(x["match_frame"]))]
+                if not true_checks:
+                    c = "no true candidate in top N" if c != "false best, verified (ranking)" else c
+                else:
+                    best = max(true_checks, key=lambda x: (int(x["geometric_inliers"]), int(x["inliers"])))
+                    if c != "false best, verified (ranking)":
+                        sp_failed = int(best["geometric_inliers"]) < args.min_geometric_inliers
+                        c = "true in top N, failed verification (" + ("SP" if sp_failed else "ORB") + ")"
+                    detail = " true: " + " ".join(
+                        f"m{x['match_frame']}#{x['rank']}:sp{x['geometric_inliers']}/orb{x['matches']}m{x['inliers']}i"
+                        for x in true_checks)
             classes[c] += 1
             if args.v:
                 print(f"q{i} m{m} {distance:.1f} m s={float(r['score']):.4f} inliers={r['inliers']} "
-                      f"verified={r['verified_candidates']} | {c}")
+                      f"verified={r['verified_candidates']} | {c}{detail}")
         if accepted:
             closed.add(m)
         if r["stored"] == "1":

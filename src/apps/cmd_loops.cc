@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 
 #include <spdlog/spdlog.h>
 
@@ -16,6 +17,7 @@
 #include "apps/sequence_options.h"
 #include "hgi/eval/loop_evaluation.h"
 #include "hgi/loop/loop_settings.h"
+#include "hgi/loop/verification_set.h"
 #include "hgi/report/eval_plots.h"
 #include "hgi/report/metrics_json.h"
 #include "hgi/util/error.h"
@@ -45,7 +47,7 @@ struct LoopsOptions {
   int min_inliers = -1, verify_candidates = -1, max_hamming = -1, verify_max_features = -1;
   double verify_ratio = -1, ransac_threshold = -1, max_planar_ratio = -1;
   int min_geometric_inliers = -1, consistency = -1, consistency_frames = -1;
-  int min_orb_only_inliers = -1;
+  int min_orb_only_inliers = -1, verify_geometric_width = -1;
   double min_inlier_ratio = -1, geometric_ratio = -1;
   std::string normaliser, verify_features;
 };
@@ -102,6 +104,7 @@ loop::LoopSettings DetectorSettings(const LoopsOptions& o, const io::Settings& s
   if (o.min_inlier_ratio >= 0) v.min_inlier_ratio = o.min_inlier_ratio;
   if (o.min_orb_only_inliers >= 0) v.min_orb_only_inliers = o.min_orb_only_inliers;
   if (o.geometric_ratio >= 0) v.geometric_ratio = o.geometric_ratio;
+  if (o.verify_geometric_width >= 0) v.geometric_width = o.verify_geometric_width;
   s.setVerification(v);
   loop::ConsistencySettings c = s.consistency();
   if (o.consistency >= 0) c.queries = static_cast<std::size_t>(o.consistency);
@@ -152,7 +155,8 @@ nlohmann::json SettingsJson(const loop::LoopSettings& s) {
             {"min_geometric_inliers", s.verification().min_geometric_inliers},
             {"min_inlier_ratio", s.verification().min_inlier_ratio},
             {"min_orb_only_inliers", s.verification().min_orb_only_inliers},
-            {"geometric_ratio", s.verification().geometric_ratio}}},
+            {"geometric_ratio", s.verification().geometric_ratio},
+            {"geometric_width", s.verification().geometric_width}}},
           {"consistency",
            {{"queries", s.consistency().queries},
             {"max_frame_gap", s.consistency().max_frame_gap},
@@ -227,6 +231,48 @@ std::vector<loop::LoopWordsRecord> ComputeWords(const LoopsOptions& o, io::Frame
   return records;
 }
 
+// With Loop.verify.geometricWidth W > 0: each HGI frame's verification set, the centre
+// frame's SuperPoint keypoints at width W (verification_set.h), from DIR/verification_set_wW.bin
+// when it was made the same way, else computed (one network pass per HGI frame, the words'
+// cache untouched), replacing the merged sets the records verify with.
+void UseWiderVerificationSets(const LoopsOptions& o, io::FrameSource& source,
+                              const io::Settings& settings, int width,
+                              std::vector<loop::LoopWordsRecord>* records, std::string* backends) {
+  feature::HgiFeatureSettings hs = feature::HgiFeatureSettings::FromSettings(settings);
+  hs.superpoint.width = width;
+  hs.validate("Loop.verify.geometricWidth");
+  auto geometric = feature::CreateGeometricExtractor(hs, o.models);
+  const std::size_t frames =
+      o.max_frames ? std::min(o.max_frames, source.size()) : source.size();
+  const std::string key = "verification set of frames " + std::to_string(frames) + " of " +
+                          source.path() + "; " + geometric.description + "; width " +
+                          std::to_string(width) + "; max keypoints " +
+                          std::to_string(hs.superpoint.postprocess.max_keypoints);
+  *backends += "; verification set: centre frame, " + geometric.description + ", width " +
+               std::to_string(width);
+  const std::string cache =
+      (fs::path(o.out) / ("verification_set_w" + std::to_string(width) + ".bin")).string();
+  std::optional<std::vector<loop::LoopWordsRecord>> sets;
+  if (!o.no_cache) sets = loop::ReadLoopWordsFile(cache, key);
+  if (sets) {
+    spdlog::info("verification sets of {} HGI frames from {}", sets->size(), cache);
+  } else {
+    loop::VerificationSetExtractor extractor(std::move(geometric.backend));
+    sets.emplace();
+    ProgressBar progress("verification sets", records->size());
+    for (const auto& r : *records) {
+      loop::LoopWordsRecord set;
+      set.words.frame = r.words.frame;
+      set.words.features = extractor.extract(source.read(r.words.frame).image, &set.times);
+      sets->push_back(std::move(set));
+      progress.update(sets->size());
+    }
+    progress.finish();
+    loop::WriteLoopWordsFile(cache, key, *sets);
+  }
+  loop::UseVerificationSets(records, *sets);
+}
+
 ModeRun RunMode(loop::LoopMode mode, const loop::LoopSettings& settings,
                 const loop::LoopVocabularies& vocabularies,
                 const std::vector<loop::LoopWordsRecord>& records) {
@@ -263,9 +309,14 @@ void RunLoopsCommand(const LoopsOptions& o) {
 
   std::string backends;
   loop::LoopVocabularies vocabularies;
-  const std::vector<loop::LoopWordsRecord> records =
+  std::vector<loop::LoopWordsRecord> records =
       ComputeWords(o, *source, settings, detector_settings.verification().enabled, &backends,
                    &vocabularies);
+  const loop::VerificationSettings& verification = detector_settings.verification();
+  if (verification.enabled && loop::UsesGeometricFeatures(verification.features) &&
+      verification.geometric_width > 0)
+    UseWiderVerificationSets(o, *source, settings, verification.geometric_width, &records,
+                             &backends);
   settings.warnUnknownKeys();
 
   std::vector<ModeRun> runs;
@@ -275,6 +326,7 @@ void RunLoopsCommand(const LoopsOptions& o) {
     fs::create_directories(dir);
     WriteQueriesCsv((dir / "queries.csv").string(), runs.back().queries);
     WriteLoopsCsv((dir / "loops.csv").string(), runs.back().queries);
+    WriteCandidatesCsv((dir / "candidates.csv").string(), runs.back().queries);
   }
   WriteTimingCsv((fs::path(o.out) / "timing.csv").string(), records, runs);
   const nlohmann::json timing = TimingJson(records, runs);
@@ -394,6 +446,9 @@ void RegisterLoopsCommand(CLI::App& app) {
   cmd->add_option("--min-orb-only-inliers", o->min_orb_only_inliers,
                   "Verification with both feature sets: ORB inliers that pass alone when the "
                   "geometric set fails (0: off)");
+  cmd->add_option("--verify-geometric-width", o->verify_geometric_width,
+                  "Verification: the geometric set is the centre frame's SuperPoint set at this "
+                  "width, unfiltered (0: the merged set of the triple; multiple of 8)");
   cmd->add_option("--verify-geometric-ratio", o->geometric_ratio,
                   "Verification with both feature sets: Lowe's ratio of the geometric set");
   cmd->add_option("--min-inlier-ratio", o->min_inlier_ratio,

@@ -45,6 +45,8 @@ const std::vector<std::pair<std::string, std::vector<std::string>>>& GroupedStag
       {"saliency", {"saliency_model"}},
       {"salient keypoints + descriptors", {"salient_keypoints", "salient_descriptors"}},
       {"bow transform (geometric + salient)", {"bow_geometric", "bow_salient"}},
+      // Only with Loop.verify.geometricWidth > 0 (0 ms otherwise).
+      {"verification set (centre frame)", {"verification_set"}},
   };
   return groups;
 }
@@ -63,6 +65,18 @@ void WriteQueriesCsv(const std::string& path, const std::vector<loop::LoopQuery>
         << ',' << Number(q.similarity_to_last_stored) << ',' << q.inliers << ','
         << q.verified_candidates << ',' << q.homography_inliers << ',' << q.matches << ','
         << q.geometric_inliers << '\n';
+  if (!out) throw InputError(path, "write failed");
+}
+
+void WriteCandidatesCsv(const std::string& path, const std::vector<loop::LoopQuery>& queries) {
+  auto out = OpenCsv(path);
+  out << "query_frame,rank,match_frame,score,geometric_inliers,matches,inliers,passed\n";
+  for (const auto& q : queries)
+    for (std::size_t rank = 0; rank < q.checks.size(); ++rank) {
+      const loop::CandidateCheck& c = q.checks[rank];
+      out << q.frame << ',' << rank << ',' << c.match << ',' << Number(c.score) << ','
+          << c.geometric_inliers << ',' << c.matches << ',' << c.inliers << ',' << c.passed << '\n';
+    }
   if (!out) throw InputError(path, "write failed");
 }
 

@@ -25,6 +25,9 @@ struct ModeRun {
 /// query_frame,match_frame,score,geometric_score,salient_score,geometric_distance,
 /// salient_distance,eligible,accepted,stored,similarity_to_last_stored
 void WriteQueriesCsv(const std::string& path, const std::vector<loop::LoopQuery>& queries);
+/// query_frame,rank,match_frame,score,geometric_inliers,matches,inliers,passed: every
+/// verified candidate of every query, in the order verified (rank 0: the best score).
+void WriteCandidatesCsv(const std::string& path, const std::vector<loop::LoopQuery>& queries);
 /// query_frame,match_frame,score of the accepted loops.
 void WriteLoopsCsv(const std::string& path, const std::vector<loop::LoopQuery>& queries);
 /// One row per HGI frame: frame, each feature stage and each mode's query time (ms).

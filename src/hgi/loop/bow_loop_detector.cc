@@ -39,6 +39,8 @@ LoopQuery BowLoopDetector::process(const LoopWords& words) {
         v = verifier_.verify(words.features, words.orb_features, r.entry,
                              verifier_.toBeat(chosen ? &*chosen : nullptr));
         ++q.verified_candidates;
+        q.addCheck(static_cast<long>(frames_[r.entry]), FusionKernel(model_.distance(r.score)), v,
+                   verifier_.passes(v));
       }
       const bool eligible = !verifier_.enabled() || verifier_.passes(v);
       const bool first = verified++ == 0;  // the first candidate is shown even unverified

@@ -95,6 +95,13 @@ struct VerificationSettings {
   /// a looser ratio keeps more for its RANSAC (Lowe 2004's 0.8 as `ratio`; docs/LOOPS.md,
   /// sixth round).
   double geometric_ratio = 0.8;
+  /// The geometric set verification matches: 0, the merged SuperPoint set of the triple that
+  /// the geometric words come from (the paper's set, about 105 points at width 320); W > 0,
+  /// the centre frame's own SuperPoint keypoints at working width W, unfiltered (no
+  /// diversity filter, no triple merge), for verification only: the words keep the paper's
+  /// set. Read where the features are made (verification_set.h), not by the verifier
+  /// (ours; docs/LOOPS.md, seventh round).
+  int geometric_width = 0;
 };
 
 /// The merged geometric features a stored frame keeps for verification.

@@ -5,6 +5,8 @@
 
 #include "hgi/loop/geometric_verification.h"
 
+#include <algorithm>
+
 #include <gtest/gtest.h>
 
 #include "hgi/feature/orb_extractor.h"
@@ -332,6 +334,15 @@ TEST_F(RenderedPairs, MostInliersPicksTheBetterVerifiedCandidate) {
     ASSERT_TRUE(q.eligible) << "inliers " << q.inliers;
     EXPECT_EQ(q.match, most_inliers ? 1 + 2 * 3 : 1 + 3 * 3);
     EXPECT_GE(q.verified_candidates, most_inliers ? 2 : 1);
+    // Every verified candidate is listed, the best score first; the reported one passed.
+    ASSERT_EQ(q.checks.size(), static_cast<std::size_t>(q.verified_candidates));
+    EXPECT_EQ(q.checks.front().match, 1 + 3 * 3);
+    const auto reported = std::find_if(q.checks.begin(), q.checks.end(),
+                                       [&](const CandidateCheck& c) { return c.match == q.match; });
+    ASSERT_NE(reported, q.checks.end());
+    EXPECT_TRUE(reported->passed);
+    EXPECT_EQ(reported->inliers, q.inliers);
+    EXPECT_DOUBLE_EQ(reported->score, q.score);
   }
 }
 

@@ -81,6 +81,7 @@ LoopQuery HgiLoopDetector::process(const LoopWords& words) {
             verifier_.verify(words.features, words.orb_features, scored[i].entry,
                              verifier_.toBeat(chosen ? &*chosen : nullptr));
         ++q.verified_candidates;
+        q.addCheck(static_cast<long>(frames_[scored[i].entry]), scored[i].s, r, verifier_.passes(r));
         // The best candidate's inliers are shown should none pass.
         if (i == 0) q.showVerification(r);
         if (!verifier_.passes(r) || !verifier_.prefers(r, chosen ? &*chosen : nullptr)) continue;

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "hgi/bow/bow_vector.h"
 #include "hgi/bow/scoring.h"
@@ -25,6 +26,15 @@ struct LoopWords {
   /// The ORB features of the centre frame (binary descriptors), the other set verification
   /// can use (VerificationSettings::features; empty when verification is off).
   VerificationFeatures orb_features;
+};
+
+/// One verified candidate of a query, to see which check lost a true revisit.
+struct CandidateCheck {
+  long match = -1;             ///< frame of the candidate
+  double score = 0;            ///< its score (mode-specific, as LoopQuery::score)
+  int geometric_inliers = -1;  ///< VerificationResult's, -1: not computed
+  int matches = 0, inliers = 0;
+  bool passed = false;  ///< passed the verification
 };
 
 /// A detector's answer for one query.
@@ -50,8 +60,14 @@ struct LoopQuery {
   int matches = -1;             ///< ratio-test matches of the reported candidate
   int geometric_inliers = -1;   ///< with both feature sets: the geometric set's inliers
   int verified_candidates = 0;
+  /// Every verified candidate, in the order verified (best score first).
+  std::vector<CandidateCheck> checks;
   StageTimes times;  ///< the detector's own stages ("fusion", "verification")
   /// Shows a verification result (inliers, matches, ...) as the reported candidate's.
+  /// Keeps a verified candidate's result among `checks`.
+  void addCheck(long candidate, double candidate_score, const VerificationResult& r, bool passed) {
+    checks.push_back({candidate, candidate_score, r.geometric_inliers, r.matches, r.inliers, passed});
+  }
   void showVerification(const VerificationResult& r) {
     inliers = r.inliers;
     homography_inliers = r.homography_inliers;

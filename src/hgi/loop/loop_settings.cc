@@ -36,6 +36,7 @@ LoopSettings::LoopSettings() {
   verification.min_inlier_ratio = kVerificationMinInlierRatio;
   verification.min_orb_only_inliers = kVerificationMinOrbOnlyInliers;
   verification.geometric_ratio = kVerificationGeometricRatio;
+  verification.geometric_width = kVerificationGeometricWidth;
   setVerification(verification);
   setConsistency({kConsistencyQueries, kConsistencyMaxFrameGap});
   hgi.fusion.threshold = kHgiThreshold;
@@ -130,6 +131,7 @@ LoopSettings LoopSettings::FromSettings(const io::Settings& s) {
   v.min_inlier_ratio = s.getDouble("Loop.verify.minInlierRatio", v.min_inlier_ratio);
   v.min_orb_only_inliers = s.getInt("Loop.verify.minOrbOnlyInliers", v.min_orb_only_inliers);
   v.geometric_ratio = s.getDouble("Loop.verify.geometricRatio", v.geometric_ratio);
+  v.geometric_width = s.getInt("Loop.verify.geometricWidth", v.geometric_width);
   o.setVerification(v);
   ConsistencySettings c = o.consistency();
   const int queries = s.getInt("Loop.consistency", static_cast<int>(c.queries));
@@ -170,6 +172,8 @@ void LoopSettings::validate(const std::string& origin) const {
         "the verification's inlier ratio must be in [0, 1]");
   check(v.min_orb_only_inliers == 0 || v.min_orb_only_inliers >= v.min_inliers,
         "the ORB-only inliers must be 0 (off) or at least the ORB inliers of both sets");
+  check(v.geometric_width >= 0 && v.geometric_width % 8 == 0,
+        "the verification set's SuperPoint width must be 0 (the merged set) or a multiple of 8");
   check(consistency().queries >= 1, "the consistency test needs at least 1 query");
   check(consistency().max_frame_gap >= 0, "the consistency frame gap must not be negative");
 }

@@ -52,6 +52,9 @@ struct LoopSettings {
   static constexpr int kVerificationMinOrbOnlyInliers = 0;
   /// Lowe's ratio of the merged SuperPoint set (Lowe 2004's 0.8; docs/LOOPS.md, sixth round).
   static constexpr double kVerificationGeometricRatio = 0.8;
+  /// The merged SuperPoint set is the verification's geometric set (0; a larger set of the
+  /// centre frame at its own width was measured in docs/LOOPS.md, seventh round).
+  static constexpr int kVerificationGeometricWidth = 0;
   /// The same rule without verification (`--no-verify` users pass these): HGI 0.655, one
   /// model 0.66 (docs/LOOPS.md, first round).
   static constexpr double kUnverifiedHgiThreshold = 0.655;
@@ -73,7 +76,7 @@ struct LoopSettings {
   /// Loop.verify.features, Loop.verify.maxFeatures, Loop.verify.maxHamming,
   /// Loop.verify.maxPlanarRatio, Loop.verify.mostInliers, Loop.verify.minGeometricInliers,
   /// Loop.verify.minInlierRatio, Loop.verify.minOrbOnlyInliers, Loop.verify.geometricRatio,
-  /// Loop.consistency, Loop.consistencyFrames,
+  /// Loop.verify.geometricWidth, Loop.consistency, Loop.consistencyFrames,
   /// Loop.hgi.threshold, Loop.geometric.threshold,
   /// Loop.salient.threshold, Loop.orb.threshold, Loop.orb.storageThreshold,
   /// Loop.orb.consistency.

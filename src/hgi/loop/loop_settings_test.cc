@@ -46,5 +46,21 @@ TEST(LoopSettings, GeometricRatioIsReadAndChecked) {
   EXPECT_THROW(bad.validate("bad.yaml"), InputError);
 }
 
+TEST(LoopSettings, VerificationSetWidthIsReadAndChecked) {
+  EXPECT_EQ(LoopSettings().verification().geometric_width, LoopSettings::kVerificationGeometricWidth);
+  const LoopSettings read = LoopSettings::FromSettings(
+      io::Settings::FromString("%YAML:1.0\nLoop.verify.geometricWidth: 512\n", "width.yaml"));
+  EXPECT_EQ(read.hgi.verification.geometric_width, 512);
+  EXPECT_EQ(read.orb.verification.geometric_width, 512);
+  EXPECT_NO_THROW(read.validate("width.yaml"));
+  for (const int bad : {-8, 500}) {  // SuperPoint's working width is a multiple of 8
+    LoopSettings b = read;
+    VerificationSettings v = b.verification();
+    v.geometric_width = bad;
+    b.setVerification(v);
+    EXPECT_THROW(b.validate("bad.yaml"), InputError) << bad;
+  }
+}
+
 }  // namespace
 }  // namespace hgi::loop

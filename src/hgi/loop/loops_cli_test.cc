@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -97,6 +98,58 @@ class LoopsCommand : public ::testing::Test {
 };
 testing::TempDir* LoopsCommand::dir_ = nullptr;
 
+// Counts a CSV's rows (header excluded) per value of its first column.
+std::map<std::string, int> RowsPerFirstField(const fs::path& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  std::map<std::string, int> rows;
+  while (std::getline(in, line)) ++rows[line.substr(0, line.find(','))];
+  return rows;
+}
+
+// A larger verification set (the centre frame's own set, here SIFT's, unfiltered) is made once
+// beside the words' cache and read back; every verified candidate is in candidates.csv.
+// Called from the fixture's test: each test runs in its own process under ctest, and a second
+// test of the fixture would render and train everything again.
+void CheckWiderVerificationSet(const fs::path& root) {
+  const fs::path out = root / "wide";
+  const std::string command = "loops " + (root / "loop" / "sequences" / "00").string() +
+                              " --mode hgi --settings " + (root / "fallback.yaml").string() +
+                              " --vocab " + (root / "vocab").string() +
+                              " --verify-geometric-width 160 --max-frames 150 --out " + out.string();
+  std::string output;
+  ASSERT_EQ(testing::RunHgiSlam(command, &output), 0) << output;
+  EXPECT_TRUE(fs::file_size(out / "verification_set_w160.bin") > 1000);
+  const auto summary = nlohmann::json::parse(ReadAll(out / "evaluation.json"));
+  EXPECT_EQ(summary["settings"]["verification"]["geometric_width"].get<int>(), 160);
+  EXPECT_NE(summary["backends"].get<std::string>().find("verification set: centre frame"),
+            std::string::npos);
+  EXPECT_GT(summary["timing"]["stages"]["verification_set"]["mean_ms"].get<double>(), 0);
+  EXPECT_EQ(FirstLine(out / "hgi" / "candidates.csv"),
+            "query_frame,rank,match_frame,score,geometric_inliers,matches,inliers,passed");
+  // As many rows per query as the query verified.
+  const std::map<std::string, int> rows = RowsPerFirstField(out / "hgi" / "candidates.csv");
+  std::ifstream queries(out / "hgi" / "queries.csv");
+  std::string line;
+  std::getline(queries, line);
+  int verified_total = 0;
+  while (std::getline(queries, line)) {
+    std::vector<std::string> f;
+    std::stringstream row(line);
+    for (std::string field; std::getline(row, field, ',');) f.push_back(field);
+    ASSERT_GE(f.size(), 13u);
+    const int verified = std::stoi(f[12]);  // verified_candidates
+    verified_total += verified;
+    const auto it = rows.find(f[0]);
+    EXPECT_EQ(it == rows.end() ? 0 : it->second, verified) << "query " << f[0];
+  }
+  EXPECT_GT(verified_total, 0);
+  ASSERT_EQ(testing::RunHgiSlam(command, &output), 0) << output;
+  EXPECT_NE(output.find("verification sets of"), std::string::npos) << output;
+  EXPECT_NE(output.find("verification_set_w160.bin"), std::string::npos) << output;
+}
+
 TEST_F(LoopsCommand, WritesDetectionsAndEvaluatesThemAgainstGroundTruth) {
   const fs::path out = dir_->path() / "out";
   std::string output;
@@ -166,6 +219,8 @@ TEST_F(LoopsCommand, WritesDetectionsAndEvaluatesThemAgainstGroundTruth) {
   const auto second = nlohmann::json::parse(ReadAll(out / "evaluation.json"));
   EXPECT_EQ(second["evaluation"]["hgi"]["travel_rule"]["at_threshold"]["true_positives"].get<std::size_t>(),
             true_loops);
+
+  CheckWiderVerificationSet(dir_->path());
 }
 
 TEST(LoopsCommandInput, BadInputGivesOneLineAndExitCode2) {

@@ -117,6 +117,8 @@ LoopQuery OrbLoopDetector::process(const LoopWords& words) {
             verifier_.verify(words.features, words.orb_features, consistent_bests[i],
                              verifier_.toBeat(chosen ? &*chosen : nullptr));
         ++q.verified_candidates;
+        q.addCheck(static_cast<long>(frames_[consistent_bests[i]]), score_of[consistent_bests[i]], r,
+                   verifier_.passes(r));
         if (i == 0) q.showVerification(r);
         if (!verifier_.passes(r) || !verifier_.prefers(r, chosen ? &*chosen : nullptr)) continue;
         q.match = static_cast<long>(frames_[consistent_bests[i]]);
