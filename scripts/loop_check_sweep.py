@@ -7,7 +7,7 @@ per-run TP / FP for each row. Exact for the ORB threshold of the run, an approxi
 the others (a stricter check can report another candidate).
 
     python3 scripts/loop_check_sweep.py [--threshold 0.644] [--gap 30] [--bold ORB,GEO,K] \\
-        [--rows "ORB,GEO,K ..."] [--label LABEL] NAME=POSES.txt:RUN/hgi/queries.csv ...
+        [--rows "ORB,GEO,K[,M] ..."] [--label LABEL] NAME=POSES.txt:RUN/hgi/queries.csv ...
 
 The runs need `--verify-features both` (the `geometric_inliers` column of queries.csv) and
 `--skip-closed 0`. Ground truth as scripts/loop_misses.py (6 m, more than 50 frames, 30 m).
@@ -40,18 +40,24 @@ def load(poses, queries, min_gap=50, min_travel=30.0, radius=6.0):
     return rows
 
 
-def evaluate(rows, orb_min, geometric_min, k, gap, threshold):
-    tp = fp = chain = 0
+def evaluate(rows, orb_min, geometric_min, k, gap, threshold, misses=0):
+    tp = fp = chain = missed = 0
     last = -1
     for r in rows:
         ok = r["eligible"] and r["inliers"] >= orb_min and r["geometric"] >= geometric_min
         m = r["m"] if ok else -1
         if m < 0:
-            chain = 0
-        elif chain > 0 and abs(m - last) <= gap:
+            # consistency.h: up to `misses` queries in a row without a verified candidate
+            # keep the chain (they do not lengthen it)
+            missed += 1
+            if missed > misses:
+                chain = 0
+            continue
+        if chain > 0 and abs(m - last) <= gap:
             chain += 1
         else:
             chain = 1
+        missed = 0
         last = m
         if ok and chain >= k and r["s"] > threshold:
             tp, fp = tp + r["true"], fp + (not r["true"])
@@ -66,7 +72,8 @@ def main():
     parser.add_argument("--bold", default="")
     parser.add_argument("--rows", default="20,8,1 40,8,1 60,8,1 20,12,1 20,15,1 20,20,1 20,8,2 "
                         "20,8,3 20,10,3 30,10,3 40,10,3 30,10,2 50,12,2 30,10,4",
-                        help="space-separated ORB,GEO,K rows")
+                        help="space-separated ORB,GEO,K[,M] rows (M: queries without a verified "
+                        "candidate a chain survives, consistency.h; 0 when left out)")
     parser.add_argument("runs", nargs="+")
     args = parser.parse_args()
     names, runs = [], []
@@ -79,12 +86,15 @@ def main():
           "| pooled P / R | lowest P of a render | TP/FP per render (" + ", ".join(names) + ") |")
     print("| --- | --- | --- | --- | --- | --- | --- | --- |")
     for row in args.rows.split():
-        orb_min, geometric_min, k = (int(x) for x in row.split(","))
-        per = [evaluate(r, orb_min, geometric_min, k, args.gap, args.threshold) for r in runs]
+        values = [int(x) for x in row.split(",")]
+        orb_min, geometric_min, k = values[:3]
+        misses = values[3] if len(values) > 3 else 0
+        per = [evaluate(r, orb_min, geometric_min, k, args.gap, args.threshold, misses) for r in runs]
         tp, fp, pos = (sum(p[n] for p in per) for n in range(3))
         lowest = min((a / (a + b) if a + b else 1.0) for a, b, _ in per)
         mark = "**" if row == args.bold else ""
-        print(f"| {mark}{args.label}{mark} | {orb_min} | {geometric_min} | {k} | {tp} / {fp} | "
+        print(f"| {mark}{args.label}{mark} | {orb_min} | {geometric_min} | {k}"
+              + (f" ({misses} missed)" if misses else "") + f" | {tp} / {fp} | "
               f"{100 * tp / max(tp + fp, 1):.1f} / {100 * tp / max(pos, 1):.1f} | {100 * lowest:.1f} | "
               + ", ".join(f"{a}/{b}" for a, b, _ in per) + " |")
 

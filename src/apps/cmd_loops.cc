@@ -46,7 +46,7 @@ struct LoopsOptions {
   bool verify = false, no_verify = false;
   int min_inliers = -1, verify_candidates = -1, max_hamming = -1, verify_max_features = -1;
   double verify_ratio = -1, ransac_threshold = -1, max_planar_ratio = -1;
-  int min_geometric_inliers = -1, consistency = -1, consistency_frames = -1;
+  int min_geometric_inliers = -1, consistency = -1, consistency_frames = -1, consistency_misses = -1;
   int min_orb_only_inliers = -1, verify_geometric_width = -1;
   double min_inlier_ratio = -1, geometric_ratio = -1;
   std::string normaliser, verify_features;
@@ -109,6 +109,7 @@ loop::LoopSettings DetectorSettings(const LoopsOptions& o, const io::Settings& s
   loop::ConsistencySettings c = s.consistency();
   if (o.consistency >= 0) c.queries = static_cast<std::size_t>(o.consistency);
   if (o.consistency_frames >= 0) c.max_frame_gap = o.consistency_frames;
+  if (o.consistency_misses >= 0) c.max_misses = static_cast<std::size_t>(o.consistency_misses);
   s.setConsistency(c);
   s.validate("loops options");
   return s;
@@ -160,6 +161,7 @@ nlohmann::json SettingsJson(const loop::LoopSettings& s) {
           {"consistency",
            {{"queries", s.consistency().queries},
             {"max_frame_gap", s.consistency().max_frame_gap},
+            {"max_misses", s.consistency().max_misses},
             {"modes", "geometric, salient, hgi (orb: its own)"}}}};
 }
 
@@ -459,6 +461,8 @@ void RegisterLoopsCommand(CLI::App& app) {
       ->check(CLI::Range(1, 100));
   cmd->add_option("--consistency-frames", o->consistency_frames,
                   "Consistency: largest frame gap between the matches of consecutive queries");
+  cmd->add_option("--consistency-misses", o->consistency_misses,
+                  "Consistency: queries in a row without a verified candidate a chain survives");
   cmd->add_option("--verify-ratio", o->verify_ratio, "Verification: Lowe's ratio test");
   cmd->add_option("--ransac-threshold", o->ransac_threshold,
                   "Verification: RANSAC epipolar distance, px");

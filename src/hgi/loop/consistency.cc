@@ -6,12 +6,15 @@ namespace hgi::loop {
 
 bool ConsistencyFilter::update(long match) {
   if (match < 0) {
-    chain_ = 0;
-  } else if (chain_ > 0 && std::labs(match - last_match_) <= settings_.max_frame_gap) {
+    if (++missed_ > settings_.max_misses) chain_ = 0;
+    return false;
+  }
+  if (chain_ > 0 && std::labs(match - last_match_) <= settings_.max_frame_gap) {
     ++chain_;
   } else {
     chain_ = 1;
   }
+  missed_ = 0;
   last_match_ = match;
   return chain_ >= settings_.queries;
 }

@@ -19,20 +19,27 @@ struct ConsistencySettings {
   /// them to chain (ours: 10 HGI frames of 3, so a revisit driven up to about three times as
   /// fast or slow as the first pass still chains; docs/LOOPS.md, fifth round).
   long max_frame_gap = 30;
+  /// Queries in a row without a verified candidate that a chain survives (they do not
+  /// lengthen it): one view of a revisit that fails the verification (a car passing, the
+  /// view turned away) no longer costs the next `queries` - 1 queries. 0: any such query
+  /// breaks the chain, as ORB-SLAM2's consistency (ours; docs/LOOPS.md, seventh round).
+  std::size_t max_misses = 0;
 };
 
 class ConsistencyFilter {
  public:
   explicit ConsistencyFilter(const ConsistencySettings& settings = {}) : settings_(settings) {}
   /// Called once per query, in order, with the frame its verified candidate matched (-1:
-  /// none passed, or no candidate). True when this and the `queries` - 1 queries before it
-  /// all matched, each within `max_frame_gap` frames of the previous one.
+  /// none passed, or no candidate). True when this and the `queries` - 1 queries with a
+  /// verified candidate before it all matched, each within `max_frame_gap` frames of the
+  /// previous one, with at most `max_misses` queries in a row without one between them.
   bool update(long match);
 
  private:
   ConsistencySettings settings_;
   long last_match_ = -1;
-  std::size_t chain_ = 0;  ///< consecutive chaining queries up to the last one
+  std::size_t chain_ = 0;   ///< chaining queries up to the last one
+  std::size_t missed_ = 0;  ///< queries without a verified candidate since the chain's last
 };
 
 }  // namespace hgi::loop

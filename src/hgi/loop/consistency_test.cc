@@ -29,6 +29,32 @@ TEST(ConsistencyFilter, ThreeChainingQueriesPassFromTheThird) {
   EXPECT_TRUE(filter.update(466));
 }
 
+TEST(ConsistencyFilter, AChainSurvivesTheQueriesWithoutACandidateItAllows) {
+  ConsistencyFilter filter({3, 30, 1});
+  EXPECT_FALSE(filter.update(100));
+  EXPECT_FALSE(filter.update(-1));  // one view fails the verification: the chain waits
+  EXPECT_FALSE(filter.update(106));
+  EXPECT_TRUE(filter.update(109));  // third of the chain (the failed query does not count)
+  EXPECT_FALSE(filter.update(-1));
+  EXPECT_TRUE(filter.update(115));
+  // Two in a row are more than it allows: a new chain.
+  EXPECT_FALSE(filter.update(-1));
+  EXPECT_FALSE(filter.update(-1));
+  EXPECT_FALSE(filter.update(121));
+  EXPECT_FALSE(filter.update(124));
+  EXPECT_TRUE(filter.update(127));
+  // A candidate elsewhere is no miss: it breaks the chain as without misses.
+  EXPECT_FALSE(filter.update(700));
+  EXPECT_FALSE(filter.update(130));
+  // With none allowed, one query without a candidate breaks the chain.
+  ConsistencyFilter strict({3, 30, 0});
+  EXPECT_FALSE(strict.update(100));
+  EXPECT_FALSE(strict.update(-1));
+  EXPECT_FALSE(strict.update(106));
+  EXPECT_FALSE(strict.update(109));
+  EXPECT_TRUE(strict.update(112));
+}
+
 TEST(ConsistencyFilter, OneQueryIsNoTest) {
   ConsistencyFilter filter({1, 30});
   EXPECT_TRUE(filter.update(100));

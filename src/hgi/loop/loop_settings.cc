@@ -38,7 +38,7 @@ LoopSettings::LoopSettings() {
   verification.geometric_ratio = kVerificationGeometricRatio;
   verification.geometric_width = kVerificationGeometricWidth;
   setVerification(verification);
-  setConsistency({kConsistencyQueries, kConsistencyMaxFrameGap});
+  setConsistency({kConsistencyQueries, kConsistencyMaxFrameGap, kConsistencyMaxMisses});
   hgi.fusion.threshold = kHgiThreshold;
   geometric.threshold = kGeometricThreshold;
   salient.threshold = kSalientThreshold;
@@ -138,6 +138,9 @@ LoopSettings LoopSettings::FromSettings(const io::Settings& s) {
   if (queries < 1) throw InputError("Loop.consistency", "must be at least 1 query");
   c.queries = static_cast<std::size_t>(queries);
   c.max_frame_gap = s.getInt("Loop.consistencyFrames", static_cast<int>(c.max_frame_gap));
+  const int misses = s.getInt("Loop.consistencyMisses", static_cast<int>(c.max_misses));
+  if (misses < 0) throw InputError("Loop.consistencyMisses", "must not be negative");
+  c.max_misses = static_cast<std::size_t>(misses);
   o.setConsistency(c);
   return o;
 }

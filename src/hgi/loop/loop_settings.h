@@ -47,6 +47,9 @@ struct LoopSettings {
   static constexpr double kVerificationMinInlierRatio = 0;
   static constexpr std::size_t kConsistencyQueries = 3;
   static constexpr long kConsistencyMaxFrameGap = 30;
+  /// Queries without a verified candidate a chain survives (0: none; docs/LOOPS.md, seventh
+  /// round).
+  static constexpr std::size_t kConsistencyMaxMisses = 0;
   /// The ORB set alone when the merged SuperPoint set fails (0: off; docs/LOOPS.md, sixth
   /// round).
   static constexpr int kVerificationMinOrbOnlyInliers = 0;
@@ -76,7 +79,7 @@ struct LoopSettings {
   /// Loop.verify.features, Loop.verify.maxFeatures, Loop.verify.maxHamming,
   /// Loop.verify.maxPlanarRatio, Loop.verify.mostInliers, Loop.verify.minGeometricInliers,
   /// Loop.verify.minInlierRatio, Loop.verify.minOrbOnlyInliers, Loop.verify.geometricRatio,
-  /// Loop.verify.geometricWidth, Loop.consistency, Loop.consistencyFrames,
+  /// Loop.verify.geometricWidth, Loop.consistency, Loop.consistencyMisses, Loop.consistencyFrames,
   /// Loop.hgi.threshold, Loop.geometric.threshold,
   /// Loop.salient.threshold, Loop.orb.threshold, Loop.orb.storageThreshold,
   /// Loop.orb.consistency.

@@ -62,5 +62,17 @@ TEST(LoopSettings, VerificationSetWidthIsReadAndChecked) {
   }
 }
 
+TEST(LoopSettings, ConsistencyMissesAreReadAndChecked) {
+  EXPECT_EQ(LoopSettings().consistency().max_misses, LoopSettings::kConsistencyMaxMisses);
+  const LoopSettings read = LoopSettings::FromSettings(
+      io::Settings::FromString("%YAML:1.0\nLoop.consistencyMisses: 2\n", "misses.yaml"));
+  EXPECT_EQ(read.hgi.consistency.max_misses, 2u);
+  EXPECT_EQ(read.geometric.consistency.max_misses, 2u);
+  EXPECT_EQ(read.hgi.consistency.queries, LoopSettings::kConsistencyQueries);
+  EXPECT_THROW(LoopSettings::FromSettings(io::Settings::FromString(
+                   "%YAML:1.0\nLoop.consistencyMisses: -1\n", "negative.yaml")),
+               InputError);
+}
+
 }  // namespace
 }  // namespace hgi::loop
