@@ -11,9 +11,17 @@ the others (a stricter check can report another candidate).
 
 The runs need `--verify-features both` (the `geometric_inliers` column of queries.csv) and
 `--skip-closed 0`. Ground truth as scripts/loop_misses.py (6 m, more than 50 frames, 30 m).
+
+When the run wrote candidates.csv beside queries.csv (every verified candidate), each row
+re-chooses the reported candidate as the detector does with `--most-inliers 1`: the one with
+the most ORB inliers among the verified candidates that reach the row's inlier counts (the
+first on a tie), so that a stricter check reports the candidate it would have reported (still
+an approximation where the loose run skipped a candidate's RANSAC because it could not beat
+the one chosen so far).
 """
 import argparse
 import csv
+import os
 
 import kitti_poses
 
@@ -31,21 +39,45 @@ def load(poses, queries, min_gap=50, min_travel=30.0, radius=6.0):
         return any(j < i and is_pair(i, j) for dx in (-1, 0, 1) for dz in (-1, 0, 1)
                    for j in cells.get((gx + dx, gz + dz), []))
 
+    checks = {}  # query frame -> its verified candidates, in the order verified
+    candidates = os.path.join(os.path.dirname(queries), "candidates.csv")
+    if os.path.exists(candidates):
+        for c in csv.DictReader(open(candidates)):
+            m = int(c["match_frame"])
+            checks.setdefault(int(c["query_frame"]), []).append(dict(
+                m=m, s=float(c["score"]), inliers=int(c["inliers"]),
+                geometric=int(c["geometric_inliers"]), passed=c["passed"] == "1"))
     rows = []
     for r in csv.DictReader(open(queries)):
         i, m = int(r["query_frame"]), int(r["match_frame"])
-        rows.append(dict(m=m, eligible=r["eligible"] == "1", s=float(r["score"]),
-                         inliers=int(r["inliers"]), geometric=int(r["geometric_inliers"]),
-                         true=m >= 0 and is_pair(i, m), loop=has_loop(i)))
+        row = dict(m=m, eligible=r["eligible"] == "1", s=float(r["score"]),
+                   inliers=int(r["inliers"]), geometric=int(r["geometric_inliers"]),
+                   true=m >= 0 and is_pair(i, m), loop=has_loop(i), checks=None)
+        if checks or os.path.exists(candidates):
+            row["checks"] = [dict(c, true=is_pair(i, c["m"])) for c in checks.get(i, []) if c["passed"]]
+        rows.append(row)
     return rows
+
+
+def reported(r, orb_min, geometric_min):
+    """The query's reported candidate under the row's inlier counts, or None."""
+    if r["checks"] is None:
+        ok = r["eligible"] and r["inliers"] >= orb_min and r["geometric"] >= geometric_min
+        return r if ok else None
+    best = None
+    for c in r["checks"]:
+        if c["inliers"] >= orb_min and c["geometric"] >= geometric_min and (
+                best is None or c["inliers"] > best["inliers"]):
+            best = c
+    return best
 
 
 def evaluate(rows, orb_min, geometric_min, k, gap, threshold, misses=0):
     tp = fp = chain = missed = 0
     last = -1
     for r in rows:
-        ok = r["eligible"] and r["inliers"] >= orb_min and r["geometric"] >= geometric_min
-        m = r["m"] if ok else -1
+        c = reported(r, orb_min, geometric_min)
+        m = c["m"] if c is not None else -1
         if m < 0:
             # consistency.h: up to `misses` queries in a row without a verified candidate
             # keep the chain (they do not lengthen it)
@@ -59,8 +91,8 @@ def evaluate(rows, orb_min, geometric_min, k, gap, threshold, misses=0):
             chain = 1
         missed = 0
         last = m
-        if ok and chain >= k and r["s"] > threshold:
-            tp, fp = tp + r["true"], fp + (not r["true"])
+        if chain >= k and c["s"] > threshold:
+            tp, fp = tp + c["true"], fp + (not c["true"])
     return tp, fp, sum(r["loop"] for r in rows)
 
 

@@ -47,9 +47,10 @@ struct LoopSettings {
   static constexpr double kVerificationMinInlierRatio = 0;
   static constexpr std::size_t kConsistencyQueries = 3;
   static constexpr long kConsistencyMaxFrameGap = 30;
-  /// Queries without a verified candidate a chain survives (0: none; docs/LOOPS.md, seventh
-  /// round).
-  static constexpr std::size_t kConsistencyMaxMisses = 0;
+  /// Queries without a verified candidate a chain survives: 1 since the seventh round, the
+  /// highest pooled recall with every training render at precision >= 95% (589 / 5 against
+  /// 586 / 4 with 0 over the seven training renders; docs/LOOPS.md, seventh round).
+  static constexpr std::size_t kConsistencyMaxMisses = 1;
   /// The ORB set alone when the merged SuperPoint set fails (0: off; docs/LOOPS.md, sixth
   /// round).
   static constexpr int kVerificationMinOrbOnlyInliers = 0;
