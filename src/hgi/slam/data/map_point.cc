@@ -126,10 +126,7 @@ void MapPoint::setBad(Map& map) {
   map.eraseMapPoint(id);
 }
 
-bool MapPoint::isBad() const {
-  std::lock_guard lock(features_mutex_);
-  return bad_;
-}
+bool MapPoint::isBad() const { return bad_.load(std::memory_order_acquire); }
 
 void MapPoint::replace(const std::shared_ptr<MapPoint>& other, Map& map) {
   if (other.get() == this) return;
@@ -171,30 +168,18 @@ void MapPoint::releaseLinks() {
   replaced_by_.reset();
 }
 
-void MapPoint::increaseVisible(int n) {
-  std::lock_guard lock(features_mutex_);
-  visible_ += n;
-}
+void MapPoint::increaseVisible(int n) { visible_.fetch_add(n, std::memory_order_relaxed); }
 
-void MapPoint::increaseFound(int n) {
-  std::lock_guard lock(features_mutex_);
-  found_ += n;
-}
+void MapPoint::increaseFound(int n) { found_.fetch_add(n, std::memory_order_relaxed); }
 
 float MapPoint::foundRatio() const {
-  std::lock_guard lock(features_mutex_);
-  return static_cast<float>(found_) / static_cast<float>(visible_);
+  return static_cast<float>(found_.load(std::memory_order_relaxed)) /
+         static_cast<float>(visible_.load(std::memory_order_relaxed));
 }
 
-int MapPoint::visibleCount() const {
-  std::lock_guard lock(features_mutex_);
-  return visible_;
-}
+int MapPoint::visibleCount() const { return visible_.load(std::memory_order_relaxed); }
 
-int MapPoint::foundCount() const {
-  std::lock_guard lock(features_mutex_);
-  return found_;
-}
+int MapPoint::foundCount() const { return found_.load(std::memory_order_relaxed); }
 
 void MapPoint::computeDistinctiveDescriptor() {
   const Observations observations = this->observations();

@@ -112,8 +112,11 @@ class MapPoint {
   Descriptor descriptor_{};
   std::shared_ptr<KeyFrame> reference_keyframe_;
   std::shared_ptr<MapPoint> replaced_by_;
-  bool bad_ = false;
-  int visible_ = 1, found_ = 1;
+  // Written under features_mutex_, read without it: tracking asks isBad() of every local-map
+  // point each frame, and a flag read under a lock is no fresher once the lock is released.
+  std::atomic<bool> bad_{false};
+  // Statistics only (ORB-SLAM2's found ratio), counted without a lock for the same reason.
+  std::atomic<int> visible_{1}, found_{1};
 };
 
 }  // namespace hgi::slam
