@@ -13,6 +13,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "apps/commands.h"
+#include "hgi/sim/clearance_check.h"
 #include "hgi/sim/feature_check.h"
 #include "hgi/sim/kitti_layout.h"
 #include "hgi/sim/sequence_writer.h"
@@ -36,6 +37,7 @@ struct SimOptions {
   std::vector<std::size_t> only;
   bool no_vehicles = false;
   bool check = false;
+  bool check_clearance = false;
   sim::FeatureCheckSettings check_settings;
   sim::ShapeSettings shape_settings;
   sim::SimSettings sim;
@@ -108,6 +110,26 @@ void CheckFeatures(const sim::SequenceWriteResult& r, const io::Trajectory& trut
   measure("unrelated", sim::UnrelatedPairs(written, settings));
 }
 
+/// Prints the frames whose view has ground of another level too close above the camera, or
+/// whose camera is not at a sane height above its road (sim/clearance_check.h).
+void CheckClearance(const sim::Simulator& simulator) {
+  std::vector<geometry::SE3> poses;
+  for (const auto& p : simulator.groundTruth().poses) poses.push_back(p.pose);
+  const sim::ClearanceCheckSettings settings;
+  const auto frames = sim::MeasureClearance(simulator.world(), poses, simulator.camera(), settings);
+  std::size_t lowest = 0, closest = 0;
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    if (frames[i].height < frames[lowest].height) lowest = i;
+    if (frames[i].clearance < frames[closest].clearance) closest = i;
+  }
+  std::cout << "clearance check: " << frames.size() << " frames, "
+            << sim::CountBadFrames(frames, settings) << " bad; separated road samples "
+            << simulator.world().separatedSamples() << "; lowest camera " << frames[lowest].height
+            << " m (frame " << lowest << "); nearest ground seen from below "
+            << frames[closest].clearance << " m (frame " << closest << ")\n"
+            << sim::DescribeBadFrames(frames, settings);
+}
+
 void RunSim(SimOptions o) {
   if (o.check && !o.only.empty())
     throw InputError("", "sim: --check needs every frame; it cannot be combined with --only");
@@ -137,6 +159,10 @@ void RunSim(SimOptions o) {
 
   const sim::Simulator simulator(trajectory, camera, o.sim);
   const auto& world = simulator.world();
+  if (o.check_clearance) {
+    CheckClearance(simulator);
+    return;
+  }
   spdlog::info(
       "world: {} road chunks, {:.0f} m of road, {} buildings, {} parking slots, "
       "{} triangles, {} textures ({:.0f} MB)",
@@ -212,6 +238,9 @@ void RegisterSimCommand(CLI::App& app) {
   cmd->add_flag("--check", o->check,
                 "After writing, print ORB F-RANSAC inliers of consecutive, revisit and unrelated "
                 "frame pairs");
+  cmd->add_flag("--check-clearance", o->check_clearance,
+                "Render nothing: print the frames whose camera is too close to ground of another "
+                "level, or not at a sane height above its road");
   cmd->add_option("--check-pairs", o->check_settings.pairs, "Pairs of each kind for --check")
       ->capture_default_str();
   cmd->callback([o] { RunSim(*o); });

@@ -54,11 +54,13 @@ struct Sample {
   Eigen::Vector3d tangent = Eigen::Vector3d::UnitZ();  ///< horizontal unit
   Eigen::Vector3d right = Eigen::Vector3d::UnitX();    ///< horizontal unit, camera x
   double arc = 0;
-  double curvature = 0;  ///< 1/m, positive turning right
+  double ground_arc = 0;  ///< path length in the ground plane, metres
+  double path_y = 0;      ///< road height under the path, before passes share a road
+  double curvature = 0;   ///< 1/m, positive turning right
 };
 
 std::vector<Sample> Resample(const std::vector<Eigen::Vector3d>& path, double spacing,
-                             double camera_height) {
+                             double camera_height, double max_grade) {
   std::vector<Eigen::Vector3d> pts;
   for (const auto& p : path)
     if (pts.empty() || (p - pts.back()).norm() > kTinyLength) pts.push_back(p);
@@ -82,7 +84,20 @@ std::vector<Sample> Resample(const std::vector<Eigen::Vector3d>& path, double sp
     smp.arc = s - kExtendBefore;
     out.push_back(smp);
   }
+  for (std::size_t k = 1; k < out.size(); ++k)
+    out[k].ground_arc = out[k - 1].ground_arc + GroundDistance(out[k].road, out[k - 1].road);
+  // No road is steeper than max_grade: where the path climbs faster, the road stays below
+  // it (the lower envelope of slope max_grade, a forward and a backward pass; y is down).
+  for (std::size_t k = 1; k < out.size(); ++k)
+    out[k].road.y() =
+        std::max(out[k].road.y(),
+                 out[k - 1].road.y() - max_grade * (out[k].ground_arc - out[k - 1].ground_arc));
+  for (std::size_t k = out.size() - 1; k-- > 0;)
+    out[k].road.y() =
+        std::max(out[k].road.y(),
+                 out[k + 1].road.y() - max_grade * (out[k + 1].ground_arc - out[k].ground_arc));
   for (std::size_t k = 0; k < out.size(); ++k) {
+    out[k].path_y = out[k].road.y();
     const std::size_t a = k == 0 ? 0 : k - 1, b = std::min(out.size() - 1, k + 1);
     out[k].tangent = Horizontal(out[b].road - out[a].road);
     out[k].right = RightOf(out[k].tangent);
@@ -186,7 +201,7 @@ class WorldBuilder {
 
   void run(const std::vector<Eigen::Vector3d>& path,
            const std::vector<std::vector<Eigen::Vector3d>>& keep_clear, int threads) {
-    samples_ = Resample(path, s_.sample_spacing, s_.camera_height);
+    samples_ = Resample(path, s_.sample_spacing, s_.camera_height, s_.max_grade);
     for (const auto& line : keep_clear)
       for (std::size_t i = 0; i < line.size(); ++i)
         addKeepClear(line[i], line[i + 1 < line.size() ? i + 1 : i]);
@@ -292,46 +307,73 @@ class WorldBuilder {
   std::vector<std::pair<std::size_t, std::size_t>> findChunks() {
     std::vector<bool> covered(samples_.size(), false);
     // Ground-truth heights of two passes over one street differ (by a metre in places of
-    // KITTI 00): the shared road takes the mean height of every pass over it, lowered where
-    // that would bring a pass's camera closer than min_camera_height. Passes more than
-    // level_clearance apart are different levels (an overpass, a ramp): each gets its own.
+    // KITTI 00, by 4-6 m in 02 and 08): the shared road takes the mean height of every pass
+    // over it, lowered where that would bring a pass's camera closer than min_camera_height.
+    // Passes more than overpass_clearance apart are different levels (an overpass): each gets
+    // its own road. The decision has hysteresis along the path (once apart, passes stay apart
+    // until they come within level_exit), so where the height difference wavers about the
+    // bound, the road does not alternate between shared and separate from sample to sample.
     std::vector<double> height_sum(samples_.size(), 0.0);
     std::vector<double> lowest(samples_.size(), 0.0);  // largest y: the lowest pass
     std::vector<int> passes(samples_.size(), 1);
+    std::vector<int> cover_of(samples_.size(), -1);       // the road sample a covered one reuses
+    std::vector<bool> separated(samples_.size(), false);  // a road of its own, at its level
+    const double max_drop = s_.camera_height - s_.min_camera_height;
+    bool apart = false;  // the previous sample revisited a street and got a road of its own
     for (std::size_t k = 0; k < samples_.size(); ++k) {
       const Sample& smp = samples_[k];
       height_sum[k] = lowest[k] = smp.road.y();
       double nearest = s_.cover_radius;
       int nearest_id = -1;
-      bool other_level = false;
+      bool revisit = false, other_level = false;
+      std::vector<std::size_t>& shared = shared_candidates_;
+      shared.clear();
+      const double limit = apart ? s_.level_exit : s_.overpass_clearance;
       roads_.forEachNear(smp.road, s_.cover_radius, [&](int id) {
         const Sample& other = samples_[static_cast<std::size_t>(id)];
         const double d = GroundDistance(other.road, smp.road);
         if (std::abs(other.arc - smp.arc) <= s_.cover_exclusion || d >= s_.cover_radius) return;
-        if (std::abs(other.road.y() - smp.road.y()) > s_.level_clearance) {
+        const double dy = std::abs(other.road.y() - smp.road.y());
+        // A path that climbs steeply (KITTI 08's ground truth rises 9 m in its first 13 m)
+        // comes back over its own road within cover_exclusion of ground: the same road
+        // going up, not a revisit.
+        if (std::abs(other.ground_arc - smp.ground_arc) <= s_.cover_exclusion) return;
+        revisit = true;
+        if (dy > limit) {
           other_level = true;
-        } else if (d < nearest) {
+          return;
+        }
+        shared.push_back(static_cast<std::size_t>(id));
+        if (d < nearest) {
           nearest = d;
           nearest_id = id;
         }
       });
       covered[k] = nearest_id >= 0;
+      apart = revisit && !covered[k];
       if (covered[k]) {
         const auto n = static_cast<std::size_t>(nearest_id);
+        cover_of[k] = nearest_id;
         height_sum[n] += smp.road.y();
         lowest[n] = std::max(lowest[n], smp.road.y());
         ++passes[n];
+        // Where the mean would leave this camera under min_camera_height, every road sample
+        // around it is lowered, not only the nearest: a sample the pass skips would stay at
+        // the other pass's height, a step of metres in the shared road.
+        for (std::size_t c : shared)
+          if (smp.road.y() - samples_[c].road.y() > 2 * max_drop)
+            lowest[c] = std::max(lowest[c], smp.road.y());
       } else {
         if (other_level) ++w_.separated_samples_;
+        separated[k] = other_level;
         roads_.insert(smp.road, static_cast<int>(k));
       }
     }
-    const double max_drop = s_.camera_height - s_.min_camera_height;
     for (std::size_t k = 0; k < samples_.size(); ++k)
       if (!covered[k])
         samples_[k].road.y() = std::max(height_sum[k] / passes[k], lowest[k] - max_drop);
-    if (w_.separated_samples_ > 0) markStacked(covered);
     std::vector<std::pair<std::size_t, std::size_t>> chunks;
+    std::vector<bool> level_chunk;
     for (std::size_t k = 0; k < samples_.size();) {
       if (covered[k]) {
         ++k;
@@ -341,10 +383,69 @@ class WorldBuilder {
       while (end + 1 < samples_.size() && !covered[end + 1]) ++end;
       const std::size_t first = k > 0 ? k - 1 : k;
       const std::size_t last = std::min(samples_.size() - 1, end + 1);
-      if (last > first) chunks.emplace_back(first, last);
+      if (last > first) {
+        chunks.emplace_back(first, last);
+        level_chunk.push_back(std::any_of(separated.begin() + static_cast<std::ptrdiff_t>(k),
+                                          separated.begin() + static_cast<std::ptrdiff_t>(end + 1),
+                                          [](bool b) { return b; }));
+      }
       k = end + 1;
     }
+    rampJunctions(chunks, level_chunk, covered, cover_of);
+    if (w_.separated_samples_ > 0) markStacked(covered);
     return chunks;
+  }
+
+  /// A street that leaves or meets a shared road at another height than its own pass (the
+  /// shared road takes the mean of the passes, lowered for the lower one) would start with a
+  /// step there, at the height of the other pass's camera (KITTI 02 frames 1998-2012: a road
+  /// edge through the view, 0.01 m under the camera): it ramps to the shared road instead,
+  /// at junction_grade. Steps up to road_step_max are joined as they are; a road of another
+  /// level (separated) keeps its height.
+  void rampJunctions(const std::vector<std::pair<std::size_t, std::size_t>>& chunks,
+                     const std::vector<bool>& level_chunk, const std::vector<bool>& covered,
+                     const std::vector<int>& cover_of) {
+    std::vector<double> offset(samples_.size(), 0.0);
+    for (std::size_t c = 0; c < chunks.size(); ++c) {
+      if (level_chunk[c]) continue;
+      const auto [first, last] = chunks[c];
+      for (const auto& [joint, step] : {std::pair<std::size_t, int>{first, 1}, {last, -1}}) {
+        if (!covered[joint] || cover_of[joint] < 0) continue;
+        const double delta =
+            samples_[static_cast<std::size_t>(cover_of[joint])].road.y() - samples_[joint].road.y();
+        if (std::abs(delta) <= s_.road_step_max) continue;
+        const double length = std::abs(delta) / s_.junction_grade;
+        // Held at the shared road's height while its ribbon still overlaps another road
+        // (streets that part at a small angle run side by side), then ramped.
+        double start = samples_[joint].ground_arc;
+        bool beside = true;
+        for (std::size_t j = joint; j >= first && j <= last; j += static_cast<std::size_t>(step)) {
+          beside = beside && BesideOtherRoad(j, first, last);
+          if (beside) start = samples_[j].ground_arc;
+          const double along = std::abs(samples_[j].ground_arc - start);
+          if (along >= length) break;
+          const double o = delta * (1 - along / length);
+          if (std::abs(o) > std::abs(offset[j])) offset[j] = o;
+          if (j == 0 && step < 0) break;
+        }
+      }
+    }
+    for (std::size_t k = 0; k < samples_.size(); ++k) {
+      samples_[k].road.y() += offset[k];
+      samples_[k].path_y += offset[k];  // the ramp is the road's own climb
+    }
+  }
+
+  /// True when road sample j's ribbon overlaps the centreline of a road outside [first, last].
+  bool BesideOtherRoad(std::size_t j, std::size_t first, std::size_t last) const {
+    bool beside = false;
+    const double reach = s_.road_half_width + s_.sidewalk_width;
+    roads_.forEachNear(samples_[j].road, reach, [&](int id) {
+      const auto o = static_cast<std::size_t>(id);
+      if ((o < first || o > last) && GroundDistance(samples_[o].road, samples_[j].road) < reach)
+        beside = true;
+    });
+    return beside;
   }
 
   /// Marks the road samples with a road of another level (height differing by more than
@@ -371,7 +472,8 @@ class WorldBuilder {
   double LowestStackedRoad(const Footprint& f, double base) const {
     if (stacked_.empty()) return base;
     for (std::size_t k = 0; k < samples_.size(); ++k)
-      if (stacked_[k] && samples_[k].road.y() > base && f.distance(samples_[k].road) < s_.level_reach)
+      if (stacked_[k] && samples_[k].road.y() > base &&
+          f.distance(samples_[k].road) < s_.level_reach)
         base = samples_[k].road.y();
     return base;
   }
@@ -431,7 +533,8 @@ class WorldBuilder {
       const auto wv = [&](const Sample& smp) {
         return static_cast<float>(smp.arc / s_.sidewalk_period);
       };
-      if (std::abs(a.road.y() - b.road.y()) > s_.road_step_max) continue;
+      // A step that the path itself does not climb: where two levels part.
+      if (std::abs((a.road.y() - b.road.y()) - (a.path_y - b.path_y)) > s_.road_step_max) continue;
       const bool stacked = Stacked(k) || Stacked(k + 1);
       AddGroundQuad(a, b, -R, R, 0.f, 1.f, rv(a), rv(b), road_tex, kRoadLayer, stacked);
       AddGroundQuad(a, b, R, R + S, 0.f, 1.f, wv(a), wv(b), walk_tex, kSidewalkLayer, stacked);
@@ -585,6 +688,7 @@ class WorldBuilder {
   SpatialGrid footprints_;
   std::vector<double> building_base_;
   std::vector<bool> stacked_;  ///< per sample; empty when the world has a single level
+  std::vector<std::size_t> shared_candidates_;  ///< findChunks' scratch, kept to reuse memory
   std::vector<TextureJob> jobs_;
   int road_tex_ = 0, sidewalk_tex_ = 0, side_tex_ = 0, sign_tex_ = 0, pole_tex_ = 0;
 };

@@ -25,26 +25,47 @@ struct WorldSettings {
   double sidewalk_width = 5.0;      ///< beyond the road edge, reaching under the buildings
   double cover_radius = 7.0;        ///< a path sample this close to an existing road reuses it
   double cover_exclusion = 14.0;    ///< path within this arc length is not a revisit, metres
-  /// Passes over one street whose ground-truth heights differ by more than this get a road
-  /// each, at its own height (an overpass, a ramp, a hill road): the camera's 1.65 m plus
-  /// 1.35 m, so the other level is at least a car's roof (1.5 m) above the lower camera.
-  /// KITTI 02 and 08 have passes 4.4 and 6.4 m apart; 00 and 05 differ by 1.6 m at most.
+  /// Passes over one street whose ground-truth heights differ by more than this are two
+  /// levels (an overpass) and get a road each, at its own height; closer ones are one street
+  /// whose GPS heights differ (KITTI 00 and 05 by up to 1.6 m, 02, 08 and the end of 09 by
+  /// 3-5 m) and share one road. 4.5 m is the least clearance under a bridge deck over a
+  /// road (the usual design minimum, e.g. UK and US highways): the upper road is then
+  /// 2.85 m above the lower camera, more than ClearanceCheckSettings::min_clearance_above.
+  double overpass_clearance = 4.5;
+  /// Passes once apart stay apart, sample after sample along the path, until they come
+  /// within this height of each other (hysteresis, so the road does not alternate between
+  /// shared and separate where the difference wavers about overpass_clearance): the
+  /// camera's 1.65 m plus the 2.5 m of ClearanceCheckSettings::min_clearance_above.
+  double level_exit = 4.15;
+  /// Ground this much above or below the camera's own road is of another level: painted
+  /// before the camera's own (Triangle::stacked, within level_reach), and buildings beside
+  /// an upper road reach down to it. The camera's 1.65 m plus 1.35 m, so the other level's
+  /// road is at least a car's roof (1.5 m) above the lower camera.
   double level_clearance = 3.0;
   /// The road shared by passes of different heights (their mean) is lowered so that no
-  /// pass's camera is closer to it than this, metres (passes up to level_clearance apart
-  /// would leave 0.15 m). KITTI 00's mean leaves 0.75 m at worst: the bound lies just below,
-  /// so its renders stay as they were.
+  /// pass's camera is closer to it than this, metres (passes 3 m apart would leave 0.15 m). KITTI
+  /// 00's mean leaves 0.75 m at worst: the bound lies just below, so its renders stay as they were.
   double min_camera_height = 0.7;
   /// Consecutive road samples (2 m apart) further apart in height than this are not joined:
   /// where two levels part, the road they shared (lowered for the lower pass) and the upper
   /// level's road going on would make a step that cuts through the lower camera's view. No
   /// street is that steep (50%); KITTI 00's mean heights change by under 0.8 m a sample.
   double road_step_max = 1.0;
+  /// No road is steeper than this (rise over ground distance): where the ground truth climbs
+  /// faster, the road stays below the path and the camera rises above it (KITTI 08's first
+  /// 50 frames rise 9 m over 13 m of ground, its GPS height drifting while the car waits;
+  /// followed, the road was a staircase through the view). 50% is road_step_max's bound,
+  /// steeper than any street; KITTI 00-10 elsewhere stay under it.
+  double max_grade = 0.3;
+  /// A street that leaves or meets a shared road at another height than its own pass ramps
+  /// to the shared road at this grade, a steep street's (10%), instead of starting with a
+  /// step in the other pass's view (only steps above road_step_max: KITTI 00's are smaller).
+  double junction_grade = 0.1;
   /// Ground ribbons of two levels this close (ground distance, metres) may overlap on screen:
   /// both ribbons' full width, road and sidewalks (2 x (7 + 5)).
   double level_reach = 24.0;
-  double inner_curve_limit = 0.9;   ///< lateral extent on the inside of a curve, x radius
-  double setback_min = 9.0;         ///< facade distance from the road centreline, metres
+  double inner_curve_limit = 0.9;  ///< lateral extent on the inside of a curve, x radius
+  double setback_min = 9.0;        ///< facade distance from the road centreline, metres
   double setback_max = 13.0;
   double building_width_min = 8.0;  ///< along the street, metres
   double building_width_max = 24.0;
