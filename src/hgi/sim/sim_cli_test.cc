@@ -28,6 +28,19 @@ TEST(SimCommand, RendersABuiltInShape) {
   EXPECT_EQ(img.rows, 94);
 }
 
+TEST(SimCommand, ChecksClearanceWithoutRendering) {
+  testing::TempDir dir;
+  std::string out;
+  const int rc = testing::RunHgiSlam(
+      "sim --shape loop --laps 1 --check-clearance --out " + dir.path().string(), &out);
+  ASSERT_EQ(rc, 0) << out;
+  // One line for the trajectory (frames, bad frames, the extremes), then one per bad range
+  // (here the lap's last frames, over the gap at the tip of the road's start extension).
+  EXPECT_NE(out.find("clearance check: 450 frames, "), std::string::npos) << out;
+  EXPECT_NE(out.find("lowest camera 1.65 m"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(dir.path() / "sequences"));
+}
+
 TEST(SimCommand, BadInputGivesOneLineAndExitCode2) {
   testing::TempDir dir;
   std::string out;
