@@ -16,6 +16,7 @@
 #include "hgi/io/trajectory.h"
 #include "hgi/report/eval_plots.h"
 #include "hgi/slam/closing/loop_closing.h"
+#include "hgi/slam/data/keyframe.h"
 #include "hgi/slam/data/map.h"
 #include "hgi/slam/hgi/hgi_loop_source.h"
 #include "hgi/slam/hgi/hgi_loop_thread.h"
@@ -167,14 +168,15 @@ void WriteLoopCandidates(const std::string& path,
   std::ofstream out(path);
   if (!out) throw InputError(path, "cannot write");
   const GroundTruthDistance true_distance(source);
-  out << "query_keyframe,matched_keyframe,query_frame,matched_frame,score,source,bow_matches,"
-         "bow_matches_covisibles,reference_frame,guided_matches,failed_optimisations,sim3_inliers,"
+  out << "query_keyframe,matched_keyframe,query_frame,matched_frame,score,source,query_points,"
+         "matched_points,bow_matches,bow_matches_covisibles,reference_frame,guided_matches,failed_optimisations,sim3_inliers,"
          "projected_matches,correction_moved,keyframe_path,"
          "scale,rotation_deg,covisible_verified,covisible_matches,outcome,ground_truth_distance_"
          "m\n";
   for (const auto& r : records) {
     out << r.query_keyframe << ',' << r.matched_keyframe << ',' << r.query_frame << ','
-        << r.matched_frame << ',' << r.score << ',' << r.source << ',' << r.bow_matches << ','
+        << r.matched_frame << ',' << r.score << ',' << r.source << ',' << r.query_points << ','
+        << r.matched_points << ',' << r.bow_matches << ','
         << r.bow_matches_covisibles << ',' << r.reference_frame << ',' << r.guided_matches << ','
         << r.failed_optimisations << ',' << r.sim3_inliers << ',' << r.projected_matches << ','
         << r.correction_m << ',' << r.travel << ',' << r.scale << ',' << r.rotation_deg << ','
@@ -183,6 +185,20 @@ void WriteLoopCandidates(const std::string& path,
       out << (i ? ";" : "") << r.covisible_matches[i];
     out << ',' << r.outcome << ',';
     out << CsvField(true_distance(r.query_frame, r.matched_frame)) << '\n';
+  }
+}
+
+// Per keyframe left in the map at the end: its keypoints and the good map points it holds,
+// all and those seen by 3 or more keyframes (how well the map's first keyframes are built up,
+// which loops into the start of a sequence need: docs/SLAM.md, "The KITTI 07 revisit").
+void WriteKeyFramePoints(const std::string& path, const slam::Map& map) {
+  std::ofstream out(path);
+  if (!out) throw InputError(path, "cannot write");
+  out << "keyframe,frame,keypoints,map_points,map_points_3_observations\n";
+  for (const auto& kf : map.keyFrames()) {
+    if (kf->isBad()) continue;
+    out << kf->id << ',' << kf->frame_id << ',' << kf->keypoints.size() << ','
+        << kf->trackedMapPoints(1) << ',' << kf->trackedMapPoints(3) << '\n';
   }
 }
 
@@ -355,6 +371,7 @@ std::optional<AteReport> WriteRunOutputs(const std::string& dir, const slam::Sys
     final_records[id].keyframe = false;
   }
   WriteTrackingLog(file("tracking.csv"), final_records);
+  WriteKeyFramePoints(file("keyframe_points.csv"), system.map());
   WriteRelocalizations(file("relocalisations.csv"), system.tracking().relocalizationLog(), source);
 
   std::size_t tracked_frames = 0, lost_frames = 0, first_tracked = records.size();

@@ -1,7 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <string>
 
 #include <nlohmann/json.hpp>
 
@@ -25,7 +27,8 @@ TEST(RunCommand, TracksARenderedKittiSequenceAndWritesEveryOutput) {
       << log;
   for (const char* name :
        {"trajectory.txt", "keyframes.txt", "trajectory_kitti.txt", "keyframes_kitti.txt",
-        "ground_truth_kitti.txt", "tracking.csv", "timing.json", "summary.json"})
+        "ground_truth_kitti.txt", "tracking.csv", "keyframe_points.csv", "timing.json",
+        "summary.json"})
     EXPECT_TRUE(fs::exists(fs::path(out) / name)) << name;
   const auto summary = nlohmann::json::parse(std::ifstream(fs::path(out) / "summary.json"));
   EXPECT_GT(summary["frames_tracked"].get<int>(), 50);
@@ -37,6 +40,20 @@ TEST(RunCommand, TracksARenderedKittiSequenceAndWritesEveryOutput) {
   EXPECT_EQ(io::ReadKittiPoses((fs::path(out) / "trajectory_kitti.txt").string()).size(),
             io::ReadKittiPoses((fs::path(out) / "ground_truth_kitti.txt").string()).size());
   EXPECT_NE(log.find("ATE"), std::string::npos) << log;
+  // One line per keyframe of the final map: the first (the initial map's) holds points.
+  std::ifstream points(fs::path(out) / "keyframe_points.csv");
+  std::string line;
+  ASSERT_TRUE(std::getline(points, line));
+  EXPECT_EQ(line, "keyframe,frame,keypoints,map_points,map_points_3_observations");
+  ASSERT_TRUE(std::getline(points, line));
+  int keyframe = -1, frame = -1, keypoints = 0, map_points = 0, seen_by_3 = -1;
+  ASSERT_EQ(std::sscanf(line.c_str(), "%d,%d,%d,%d,%d", &keyframe, &frame, &keypoints,
+                        &map_points, &seen_by_3),
+            5)
+      << line;
+  EXPECT_GT(map_points, 0);
+  EXPECT_LE(map_points, keypoints);
+  EXPECT_LE(seen_by_3, map_points);
   const auto timing = nlohmann::json::parse(std::ifstream(fs::path(out) / "timing.json"));
   EXPECT_GT(timing["tracking_thread_cpu_per_frame"]["median_ms"].get<double>(), 0.0);
 }

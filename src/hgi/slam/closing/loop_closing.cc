@@ -241,6 +241,8 @@ LoopVerification LoopClosing::verify(const std::shared_ptr<KeyFrame>& keyframe,
     r.score = c.score;
     r.source = c.source;
     r.bow_matches = CountMatches(t.matches);
+    r.query_points = keyframe->trackedMapPoints(1);
+    r.matched_points = c.keyframe->trackedMapPoints(1);
     int gate = r.bow_matches;
     if (region_mode) {
       // ORB-SLAM3's DetectCommonRegionsFromBoW: the candidate's best covisible keyframes are

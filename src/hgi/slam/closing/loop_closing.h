@@ -63,6 +63,9 @@ struct LoopCandidateRecord {
   double score = 0;
   std::string source;
   int bow_matches = 0;             ///< with the candidate alone
+  /// Good map points the query and the candidate keyframe hold when the query is verified
+  /// (the early map's keyframes hold few: docs/SLAM.md, "The KITTI 07 revisit").
+  int query_points = 0, matched_points = 0;
   /// With the candidate's covisible keyframes (LoopClosing.bowCandidateCovisibles; -1: off).
   int bow_matches_covisibles = -1;
   std::uint64_t reference_frame = 0;  ///< the keyframe the Sim(3) was solved against

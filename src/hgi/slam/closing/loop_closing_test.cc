@@ -192,6 +192,10 @@ void CheckBowRegionVerification(LoopRun& r) {
   ASSERT_EQ(records.size(), 1u);
   EXPECT_EQ(records[0].outcome, "near_query");
   EXPECT_GE(records[0].bow_matches_covisibles, records[0].bow_matches);
+  // The record keeps the map points both keyframes hold (nothing changed the map since).
+  EXPECT_EQ(records[0].query_points, query->trackedMapPoints(1));
+  EXPECT_EQ(records[0].matched_points, matched->trackedMapPoints(1));
+  EXPECT_GE(records[0].matched_points, records[0].bow_matches);
   // A different place: the most similar keyframe more than 30 m from a first-lap query.
   const auto other_query = keyframes[keyframes.size() / 3];
   std::shared_ptr<KeyFrame> candidate;
