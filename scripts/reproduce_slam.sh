@@ -29,6 +29,9 @@
 #   EUROC     real EuRoC sequence folders (space-separated, each holding mav0/)
 #   TUM       real TUM RGB-D / mono sequence folders (space-separated)
 #   FIGURES   modes whose top views are copied to DOCS/images/slam/    (default: orb hgi)
+#   TOGETHER  1: start the MODES of a row at the same time (each `nice -n 10`) and wait for all,
+#             so they see the same load: issue 9's "tracking time measured side by side in one
+#             run" (e.g. MODES="orb hgi" TOGETHER=1); 0 (default): one mode after the other
 #   SKIP_DONE 1: keep a run whose OUT/ROW/MODE/summary.json exists (a finished run) instead of
 #             running it again, so results accumulate over several invocations; 0 (default):
 #             every run is redone
@@ -56,35 +59,54 @@ max_frames=()
 [ "$frames" -gt 0 ] && max_frames=(--max-frames "$frames")
 
 rows=()
-run_row() {  # input, row folder name, row label: one run per mode
-  local input=$1 row=$2 label=$3
+run_mode() {  # input, row folder name, mode: one run, its wall/CPU/peak memory and load samples
+  local input=$1 row=$2 mode=$3
+  local dir="$out/$row/$mode" extra=() sampler
+  case $mode in geometric | salient | hgi) extra=("${hgi_args[@]}") ;; esac
+  rm -rf "$dir"
+  mkdir -p "$dir"
+  echo "== $(cat "$out/$row/label.txt"), --loop $mode ($(date -u +%H:%M:%S) UTC)"
+  # The binary's source for the tables: the last commit that changed what is compiled (a branch
+  # that changes only scripts and docs keeps its base's commit).
+  git log -1 --format=%h -- src tests CMakeLists.txt cmake >"$dir/commit.txt" 2>/dev/null || true
+  date -u +%FT%TZ >"$dir/start.txt"
+  # The 1-minute load average at the start and every minute of the run (the runs share the machine).
+  (while :; do echo "$(date -u +%H:%M:%S) $(cut -d' ' -f1-3 /proc/loadavg)" >>"$dir/load.txt"; sleep 60; done) &
+  sampler=$!
+  if /usr/bin/time -f "%e s wall, %U s user, %S s system, %M KB peak" -o "$dir/cpu_time.txt" \
+    nice -n 10 "$hgi" run "$input" --vocabulary "$vocab/orb.hgivoc" --loop "$mode" \
+    --out "$dir" "${sequential[@]}" "${max_frames[@]}" "${extra[@]}" "${run_args[@]}" \
+    >"$dir/run.log" 2>&1; then
+    grep -E "^(ATE|loops|frames)" "$dir/run.log" | sed "s/^/   $mode: /" || true
+    case " ${figures[*]} " in
+      *" $mode "*) cp "$dir/trajectory_top_view.png" "$docs/images/slam/$row-$mode.png" ;;
+    esac
+  else
+    grep -v -e '^\[' -e 'Run with --help' "$dir/run.log" | tail -n 1 >"$dir/failed.txt"
+    echo "   $mode failed: $(cat "$dir/failed.txt")"
+  fi
+  kill "$sampler" 2>/dev/null || true
+  wait "$sampler" 2>/dev/null || true
+}
+
+run_row() {  # input, row folder name, row label: one run per mode (TOGETHER=1: all at once)
+  local input=$1 row=$2 label=$3 pids=()
   mkdir -p "$out/$row"
   echo "$label" >"$out/$row/label.txt"
   rows+=("$row")
   for mode in "${modes[@]}"; do
-    local dir="$out/$row/$mode" extra=()
-    case $mode in geometric | salient | hgi) extra=("${hgi_args[@]}") ;; esac
-    if [ "${SKIP_DONE:-0}" = 1 ] && [ -f "$dir/summary.json" ]; then
-      echo "== $label, --loop $mode: kept (SKIP_DONE=1, $dir/summary.json exists)"
+    if [ "${SKIP_DONE:-0}" = 1 ] && [ -f "$out/$row/$mode/summary.json" ]; then
+      echo "== $label, --loop $mode: kept (SKIP_DONE=1, $out/$row/$mode/summary.json exists)"
       continue
     fi
-    rm -rf "$dir"
-    mkdir -p "$dir"
-    echo "== $label, --loop $mode"
-    git rev-parse --short HEAD >"$dir/commit.txt" 2>/dev/null || true  # the binary's source, for the tables
-    if /usr/bin/time -f "%e s wall, %U s user, %S s system, %M KB peak" -o "$dir/cpu_time.txt" \
-      nice -n 10 "$hgi" run "$input" --vocabulary "$vocab/orb.hgivoc" --loop "$mode" \
-      --out "$dir" "${sequential[@]}" "${max_frames[@]}" "${extra[@]}" "${run_args[@]}" \
-      >"$dir/run.log" 2>&1; then
-      grep -E "^(ATE|loops|frames)" "$dir/run.log" || true
-      case " ${figures[*]} " in
-        *" $mode "*) cp "$dir/trajectory_top_view.png" "$docs/images/slam/$row-$mode.png" ;;
-      esac
+    if [ "${TOGETHER:-0}" = 1 ]; then
+      run_mode "$input" "$row" "$mode" &
+      pids+=($!)
     else
-      grep -v -e '^\[' -e 'Run with --help' "$dir/run.log" | tail -n 1 >"$dir/failed.txt"
-      echo "   failed: $(cat "$dir/failed.txt")"
+      run_mode "$input" "$row" "$mode"
     fi
   done
+  for pid in "${pids[@]}"; do wait "$pid"; done
 }
 
 for s in "${seqs[@]}"; do

@@ -15,11 +15,20 @@ Tables, in the paper's layout:
   Table V        mean per-thread time in ms: tracking (per frame), local mapping (per keyframe),
                  loop closing (per keyframe examined), HGI (per HGI frame), per mode, averaged
                  over the runs that have it.
+Side tables: the runs (commit, start, wall, user CPU, peak memory, load; from the files
+scripts/reproduce_slam.sh writes beside each run), tracking time hgi against orb per row (mean
+and median, and whether the two ran at the same time), the HGI thread, and with --renders the
+loop-closing table of issue 8 (ground-truth revisits, loops, ATE without and with loop closing,
+loop-correction and global BA times) and the relocalisations more than 10 m from the true place.
 """
 import argparse
+import csv
 import json
 import os
 import sys
+
+from kitti_poses import positions
+from slam_loop_compare import FALSE_LOOP_M, gt_revisits
 
 DASH = "\u2013"
 DEFAULT_MODES = "none orb geometric salient hgi"
@@ -33,10 +42,27 @@ def load_json(path):
         return None
 
 
+def read_text(path):
+    try:
+        with open(path) as f:
+            return f.read().strip()
+    except OSError:
+        return None
+
+
+def read_csv(path):
+    try:
+        with open(path) as f:
+            return list(csv.DictReader(f))
+    except OSError:
+        return []
+
+
 class Run:
     """One (row, mode) cell: the run's JSON files or the reason it has none."""
 
     def __init__(self, folder):
+        self.folder = folder
         self.summary = load_json(os.path.join(folder, "summary.json"))
         self.timing = load_json(os.path.join(folder, "timing.json")) or {}
         self.why = None
@@ -173,7 +199,7 @@ def markdown_table(header, rows):
     return out
 
 
-def build(runs_dir, row_names, modes):
+def build(runs_dir, row_names, modes, renders=None):
     rows = []
     for name in row_names:
         folder = os.path.join(runs_dir, name)
@@ -235,9 +261,155 @@ def build(runs_dir, row_names, modes):
         lines += markdown_table(["sequence", "mode", "triples (skipped)", "stored", "KB / frame",
                                  "loops hgi / fallback", "ATE / orb"],
                                 [r for label, cells in hgi_rows for r in hgi_lines(label, cells, modes)])
+    sbs = side_by_side_table(rows)
+    if len(sbs) > 2:
+        lines += ["", "Tracking thread CPU per frame, hgi against orb (issue 9: within 15%; "
+                  "\"started together\": both runs began at the same second, so they shared "
+                  "the load):", ""] + sbs
+    lines += ["", "Runs (from /usr/bin/time; load: the 1-minute load average sampled at the "
+              "start and each minute):", ""] + runs_table(rows, modes)
+    if renders:
+        lines += ["", "Loop closing (issue 8): ground-truth revisits (frames within %.0f m of a "
+                  "frame more than 300 back; \"closed\": an orb loop's query within 15 frames "
+                  "of it), ATE without (none) and with (orb) loop closing, and the longest "
+                  "essential-graph optimisation and global BA of the orb run:" % FALSE_LOOP_M,
+                  ""] + closing_table(rows, row_names, renders)
+    relocs = relocalisation_lines(rows, modes)
+    if relocs:
+        lines += ["", "Relocalisations (relocalisations.csv; the distance is from the "
+                  "relocalised frame to the keyframe it relocalised on, by ground truth):",
+                  ""] + relocs
     if notes.texts:
         lines += ["", "Missing cells:", ""] + ["- " + n for n in notes.lines()]
     return lines
+
+
+def run_facts(run):
+    """commit, start (UTC), wall, user CPU, peak memory and load of a run, from commit.txt,
+    start.txt, cpu_time.txt (/usr/bin/time) and load.txt (one 1-minute load sample a minute)."""
+    commit = read_text(os.path.join(run.folder, "commit.txt")) or DASH
+    start = read_text(os.path.join(run.folder, "start.txt"))
+    start = start[11:16] if start and len(start) >= 16 else DASH
+    wall = user = peak = DASH
+    times = (read_text(os.path.join(run.folder, "cpu_time.txt")) or "").splitlines()
+    fields = times[-1].split(", ") if times else []
+    if len(fields) == 4 and fields[0].endswith(" s wall"):
+        wall, user = fields[0][:-len(" s wall")], fields[1][:-len(" s user")]
+        peak = "%d MB" % round(int(fields[3].split()[0]) / 1024.0)
+    elif times:
+        wall = times[-1]
+    loads = []
+    for line in (read_text(os.path.join(run.folder, "load.txt")) or "").splitlines():
+        parts = line.split()
+        if len(parts) >= 2:
+            loads.append(float(parts[1]))
+    load = ("%.1f-%.1f (mean %.1f)" % (min(loads), max(loads), sum(loads) / len(loads))
+            if loads else DASH)
+    return [commit, start, wall, user, load, peak]
+
+
+def runs_table(rows, modes):
+    out = []
+    for label, cells in rows:
+        for m in modes:
+            if os.path.isdir(cells[m].folder):
+                out.append([label, m] + run_facts(cells[m]))
+    return markdown_table(["sequence", "mode", "commit", "start (UTC)", "wall s", "user CPU s",
+                           "load (1 min, each minute)", "peak memory"], out)
+
+
+def tracking_ms(run):
+    t = run.timing.get("tracking_thread_cpu_per_frame", {})
+    return (t.get("mean_ms"), t.get("median_ms")) if t.get("count", 0) else (None, None)
+
+
+def side_by_side_table(rows):
+    """Tracking CPU per frame, hgi against orb, where a row has both."""
+    out = []
+    for label, cells in rows:
+        orb, hgi = cells.get("orb"), cells.get("hgi")
+        if not orb or not hgi or not orb.summary or not hgi.summary:
+            continue
+        (om, od), (hm, hd) = tracking_ms(orb), tracking_ms(hgi)
+        if None in (om, od, hm, hd):
+            continue
+        starts = [read_text(os.path.join(r.folder, "start.txt")) for r in (orb, hgi)]
+        together = "yes" if starts[0] and starts[0] == starts[1] else "no"
+        out.append([label, together, "%.2f / %.2f" % (hm, om), "%+.0f%%" % (100 * (hm / om - 1)),
+                    "%.2f / %.2f" % (hd, od), "%+.0f%%" % (100 * (hd / od - 1))])
+    return markdown_table(["sequence", "started together", "mean hgi / orb (ms)", "mean",
+                           "median hgi / orb (ms)", "median"], out)
+
+
+def row_poses(renders, name):
+    """The ground truth of a render row (render-NN: RENDERS/kNN/poses/NN.txt), None if absent."""
+    if not renders or not name.startswith("render-"):
+        return None
+    seq = name[len("render-"):]
+    path = os.path.join(renders, "k" + seq, "poses", seq + ".txt")
+    return positions(path) if os.path.isfile(path) else None
+
+
+def ate_text(run):
+    ate = run.summary.get("ate") if run and run.summary else None
+    return ("%.3f m (%.2f%%)" % (ate["rmse_m"], ate["rmse_percent_of_length"]), ate) if ate else (
+        DASH, None)
+
+
+def closing_table(rows, names, renders):
+    """Issue 8: per row, the ground-truth revisits (frames within 10 m of a frame more than 300
+    back) and which the orb run closed, its loops, the ATE without (none) and with (orb) loop
+    closing and their ratio, and the loop-correction (essential graph) and global BA times."""
+    out = []
+    for (label, cells), name in zip(rows, names):
+        orb, none = cells.get("orb"), cells.get("none")
+        if not orb or not orb.summary:
+            continue
+        gt = row_poses(renders, name)
+        loops = read_csv(os.path.join(orb.folder, "loops.csv"))
+        if gt is not None:
+            revisits = gt_revisits(gt, 300)
+            closed = [r for r in revisits if any(
+                r[0] - 15 <= int(l["query_frame"]) <= r[1] + 15 for l in loops)]
+            revisit_cell = "%d: %s" % (len(revisits), ", ".join(
+                "%d-%d%s" % (r[0], r[1], " (closed)" if r in closed else "") for r in revisits))
+            closed_cell = "%d of %d" % (len(closed), len(revisits))
+        else:
+            revisit_cell = closed_cell = DASH
+        acc = orb.summary.get("loops", {})
+        none_text, none_ate = ate_text(none)
+        orb_text, orb_ate = ate_text(orb)
+        ratio = "%.3f" % (orb_ate["rmse_m"] / none_ate["rmse_m"]) if orb_ate and none_ate else DASH
+        graph = [float(l["essential_graph_ms"]) for l in loops if l.get("essential_graph_ms")]
+        ba = orb.timing.get("loop_global_ba_wall", {})
+        out.append([label, revisit_cell, closed_cell, "%d / %s" % (
+            acc.get("accepted", 0), acc.get("false_by_ground_truth", DASH)), none_text, orb_text,
+            ratio, "%.0f" % max(graph) if graph else DASH,
+            "%.1f" % (ba["max_ms"] / 1000.0) if ba.get("count", 0) else DASH])
+    return markdown_table(["sequence", "ground-truth revisits (frames)", "revisits closed (orb)",
+                           "loops accepted / false", "ATE none", "ATE orb", "orb / none",
+                           "essential graph, longest (ms)", "global BA, longest (s)"], out)
+
+
+def relocalisation_lines(rows, modes):
+    """Relocalisations more than FALSE_LOOP_M from the true place (relocalisations.csv)."""
+    out = []
+    for label, cells in rows:
+        for m in modes:
+            found = [r for r in read_csv(os.path.join(cells[m].folder, "relocalisations.csv"))
+                     if r.get("outcome") == "relocalised"]
+            if not found:
+                continue
+            wrong = [r for r in found if r.get("ground_truth_distance_m") not in (None, "")
+                     and float(r["ground_truth_distance_m"]) > FALSE_LOOP_M]
+            text = "- %s %s: %d relocalisations, %d more than %.0f m from the true place" % (
+                label, m, len(found), len(wrong), FALSE_LOOP_M)
+            if wrong:
+                text += ": " + ", ".join("frame %s onto keyframe frame %s (%.0f m)" % (
+                    r["frame"], r["keyframe_frame"], float(r["ground_truth_distance_m"]))
+                    for r in wrong)
+            out.append(text)
+    return out
 
 
 def main(argv):
@@ -247,13 +419,16 @@ def main(argv):
     parser.add_argument("--modes", default=DEFAULT_MODES)
     parser.add_argument("--out", help="markdown file (default: stdout)")
     parser.add_argument("--header", default="", help="a line put above the tables")
+    parser.add_argument("--renders", help="folder of renders kNN/poses/NN.txt: the loop-closing "
+                        "table of rows render-NN")
     args = parser.parse_args(argv)
     if not os.path.isdir(args.runs):
         print("error: %s: no such folder" % args.runs, file=sys.stderr)
         return 2
     rows = args.rows.split() if args.rows else sorted(
         d for d in os.listdir(args.runs) if os.path.isdir(os.path.join(args.runs, d)))
-    lines = ([args.header, ""] if args.header else []) + build(args.runs, rows, args.modes.split())
+    lines = ([args.header, ""] if args.header else []) + build(args.runs, rows, args.modes.split(),
+                                                                 args.renders)
     text = "\n".join(lines) + "\n"
     if args.out:
         with open(args.out, "w") as f:
