@@ -152,7 +152,10 @@ def ate_cell(run, notes, where):
         return notes.mark("%s: no ground truth, no ATE" % where)
     cell = "%.3f (%.2f%%)" % (ate["rmse_m"], ate["rmse_percent_of_length"])
     tracked, total = run.summary.get("frames_tracked"), run.summary.get("frames_in_sequence")
-    if tracked is not None and total and tracked < 0.9 * total:
+    if run.summary.get("interrupted"):
+        cell += " [interrupted: %d of %d frames processed, %d tracked]" % (
+            run.summary.get("frames_processed", 0), total or 0, tracked or 0)
+    elif tracked is not None and total and tracked < 0.9 * total:
         cell += " [%d/%d tracked]" % (tracked, total)
     return cell
 
@@ -218,7 +221,8 @@ def build(runs_dir, row_names, modes, renders=None):
                                         for m in modes] for label, cells in rows])
     lines += ["", "Mean per-thread time in ms (the paper's Table V): tracking per frame, local "
               "mapping per keyframe, loop closing per keyframe it examined, HGI per HGI frame; "
-              "the mean over the runs of each mode (their count in the last column):", ""]
+              "the mean over the finished runs of each mode (their count in the last column; "
+              "interrupted runs left out):", ""]
     threads = ["tracking", "local mapping", "loop closing", "HGI"]
     table_v = []
     for m in modes:
@@ -226,8 +230,8 @@ def build(runs_dir, row_names, modes, renders=None):
         count = 0
         for _, cells in rows:
             run = cells[m]
-            if run.summary is None:
-                continue
+            if run.summary is None or run.summary.get("interrupted"):
+                continue  # an interrupted run's means are of part of a sequence
             count += 1
             for t, v in thread_times(run).items():
                 if v is not None:
@@ -298,6 +302,11 @@ def run_facts(run):
         peak = "%d MB" % round(int(fields[3].split()[0]) / 1024.0)
     elif times:
         wall = times[-1]
+    elif run.summary:  # a run made without /usr/bin/time: its own wall time and peak memory
+        if "wall_seconds" in run.timing:
+            wall = "%.2f" % run.timing["wall_seconds"]
+        if "peak_memory_mb" in run.summary:
+            peak = "%d MB" % round(run.summary["peak_memory_mb"])
     loads = []
     for line in (read_text(os.path.join(run.folder, "load.txt")) or "").splitlines():
         parts = line.split()
@@ -392,22 +401,29 @@ def closing_table(rows, names, renders):
 
 
 def relocalisation_lines(rows, modes):
-    """Relocalisations more than FALSE_LOOP_M from the true place (relocalisations.csv)."""
+    """Relocalisations more than FALSE_LOOP_M from the true place (relocalisations.csv): the
+    attempts that relocalised (trusted after the trial, withdrawn in it, lost in the local map
+    at once, or still in the trial at the end), not the rejected ones."""
+    kept = ("accepted", "trusted", "withdrawn", "lost_in_local_map")
     out = []
     for label, cells in rows:
         for m in modes:
             found = [r for r in read_csv(os.path.join(cells[m].folder, "relocalisations.csv"))
-                     if r.get("outcome") == "relocalised"]
+                     if r.get("outcome") in kept]
             if not found:
                 continue
             wrong = [r for r in found if r.get("ground_truth_distance_m") not in (None, "")
                      and float(r["ground_truth_distance_m"]) > FALSE_LOOP_M]
-            text = "- %s %s: %d relocalisations, %d more than %.0f m from the true place" % (
-                label, m, len(found), len(wrong), FALSE_LOOP_M)
+            outcomes = {}
+            for r in found:
+                outcomes[r["outcome"]] = outcomes.get(r["outcome"], 0) + 1
+            text = "- %s %s: %d relocalisations (%s), %d more than %.0f m from the true place" % (
+                label, m, len(found), ", ".join("%d %s" % (n, o) for o, n in sorted(
+                    outcomes.items())), len(wrong), FALSE_LOOP_M)
             if wrong:
-                text += ": " + ", ".join("frame %s onto keyframe frame %s (%.0f m)" % (
-                    r["frame"], r["keyframe_frame"], float(r["ground_truth_distance_m"]))
-                    for r in wrong)
+                text += ": " + ", ".join("frame %s onto keyframe frame %s (%.0f m, %s)" % (
+                    r["frame"], r["keyframe_frame"], float(r["ground_truth_distance_m"]),
+                    r["outcome"]) for r in wrong)
             out.append(text)
     return out
 
