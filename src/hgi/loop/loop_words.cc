@@ -8,6 +8,7 @@
 
 #include "hgi/bow/checksum.h"
 #include "hgi/bow/vocabulary_io.h"
+#include "hgi/loop/verification_set.h"
 #include "hgi/util/error.h"
 
 namespace fs = std::filesystem;
@@ -94,9 +95,7 @@ std::optional<LoopWordsRecord> LoopWordsExtractor::addFrame(std::size_t index, c
       r.words.salient = vocabularies_.salient->transform(h->salient.descriptors);
   }
   if (keep_features_) {
-    const feature::GeometricFeatures& g = h->geometric.features;
-    for (const auto& k : g.keypoints) r.words.features.points.push_back(k.pt);
-    g.descriptors.convertTo(r.words.features.descriptors, CV_32F);
+    r.words.features = ToVerificationFeatures(h->geometric.features);
   }
   if (keep_features_ && !orb.keypoints.empty()) {
     // Strongest first (FAST response), so that verification can use the first N.
