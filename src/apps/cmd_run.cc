@@ -237,11 +237,11 @@ void Run(const RunOptions& o) {
     std::printf(
         "loops (%s): %zu accepted of %d queries with candidates (%d candidates: %d few BoW "
         "matches, %d RANSAC failed, %d few Sim(3) inliers, %d few projected matches, %d "
-        "implausible corrections, %d not seen from the covisible keyframes); %d global BA "
-        "finished, %d interrupted\n",
+        "corrections moving too far, %d turning too far, %d not seen from the covisible "
+        "keyframes); %d global BA finished, %d interrupted\n",
         closing->sourceName().c_str(), loops.size(), c.with_candidates, c.candidates,
         c.few_bow_matches, c.ransac_failed, c.few_inliers, c.few_projected, c.implausible,
-        c.not_in_covisibles, closing->globalBAsFinished(), closing->globalBAsInterrupted());
+        c.implausible_rotation, c.not_in_covisibles, closing->globalBAsFinished(), closing->globalBAsInterrupted());
   }
   PrintHgiReport(system);
   std::printf("peak memory %.0f MB; outputs in %s (report: %s/report.html)\n",

@@ -455,6 +455,7 @@ std::optional<AteReport> WriteRunOutputs(const std::string& dir, const slam::Sys
                   {"rejected_few_sim3_inliers", c.few_inliers},
                   {"rejected_few_projected_matches", c.few_projected},
                   {"rejected_implausible_correction", c.implausible},
+                  {"rejected_implausible_rotation", c.implausible_rotation},
                   {"rejected_not_in_covisibles", c.not_in_covisibles},
                   {"global_ba_finished", closing->globalBAsFinished()},
                   {"global_ba_interrupted", closing->globalBAsInterrupted()}};

@@ -32,6 +32,10 @@ LoopClosingSettings LoopClosingSettings::FromSettings(const io::Settings& s) {
   o.min_projected_matches = s.getInt("LoopClosing.minProjectedMatches", o.min_projected_matches);
   o.max_correction_per_travel =
       s.getDouble("LoopClosing.maxCorrectionPerTravel", o.max_correction_per_travel);
+  o.max_correction_rotation_deg =
+      s.getDouble("LoopClosing.maxCorrectionRotation", o.max_correction_rotation_deg);
+  if (o.max_correction_rotation_deg < 0)
+    throw InputError(s.path(), "LoopClosing.maxCorrectionRotation must not be negative");
   const int covisibles =
       s.getInt("LoopClosing.covisibleKeyFrames", static_cast<int>(o.covisible.keyframes));
   if (covisibles < 0)

@@ -79,6 +79,14 @@ struct LoopClosingSettings {
   /// path; a place that only looks the same, as the renders' repeated facades, is far off).
   /// 0 turns the check off.
   double max_correction_per_travel = 0.3;
+  /// Ours, not ORB-SLAM2's: the correction may turn the query keyframe by at most this many
+  /// degrees. A true loop corrects drift, and monocular drift in rotation is a few degrees over
+  /// a loop; a look-alike elsewhere faces elsewhere. Chosen on the training renders' candidate
+  /// tables (docs/SLAM.md, "False loops at the automatic factor"): true loops 0.4-2.0 degrees
+  /// (k00s2002, k06s2001, k07s2001, k07s2003, k07s2005), an approach match 10.7 m short 6.2;
+  /// look-alikes with 80 projected matches or more 1.0-126. 10 is five times the largest true
+  /// one. 0 turns the check off.
+  double max_correction_rotation_deg = 10.0;
   CovisibleVerificationSettings covisible;
   // Correction (CorrectLoop, SearchAndFuse, OptimizeEssentialGraph).
   float fuse_radius = 4.0f;          ///< matcher.Fuse(pKF, cvScw, mvpLoopMapPoints, 4, ...)

@@ -10,6 +10,7 @@
 #include <spdlog/spdlog.h>
 
 #include "hgi/slam/closing/common_region.h"
+#include "hgi/slam/closing/correction_plausibility.h"
 #include "hgi/slam/closing/covisible_verification.h"
 #include "hgi/slam/closing/essential_graph.h"
 #include "hgi/slam/closing/loop_global_ba.h"
@@ -404,12 +405,11 @@ LoopVerification LoopClosing::verify(const std::shared_ptr<KeyFrame>& keyframe,
   for (const auto& p : out.current_matches) total += p != nullptr;
   out.record.projected_matches = total;
   const bool enough_matches = total >= settings_.min_projected_matches;
-  const geometry::SE3 corrected = ToSE3(out.S_cw);
-  out.record.correction_m = (corrected.inverse().translation() - keyframe->cameraCenter()).norm();
   out.record.travel = keyFramePath(out.matched->id, keyframe->id);
-  const bool implausible =
-      settings_.max_correction_per_travel > 0 &&
-      out.record.correction_m > settings_.max_correction_per_travel * out.record.travel;
+  const CorrectionPlausibility correction =
+      CheckCorrection(keyframe->pose(), ToSE3(out.S_cw), out.record.travel, settings_);
+  out.record.correction_m = correction.moved;
+  const bool implausible = !correction.plausible();
   // Computed for every verified similarity, so the statistics cover the rejected ones too.
   const CovisibleVerification covisible =
       VerifyInCovisibles(*keyframe, out.S_cw, out.loop_points, settings_.covisible, matcher_);
@@ -419,11 +419,12 @@ LoopVerification LoopClosing::verify(const std::shared_ptr<KeyFrame>& keyframe,
   r.correction_m = out.record.correction_m;
   r.travel = out.record.travel;
   r.scale = out.S_cw.scale();
-  r.rotation_deg = (corrected * keyframe->inversePose()).rotationAngle() * 180.0 / M_PI;
+  r.rotation_deg = correction.rotation_deg;
   r.covisible_matches = covisible.matches;
   r.covisible_verified = covisible.verified;
   r.outcome = !enough_matches ? "few_projected"
-              : implausible   ? "implausible"
+              : !correction.translation_plausible ? "implausible"
+              : !correction.rotation_plausible    ? "implausible_rotation"
               : !covisible.passed ? "not_in_covisibles"
                                   : "accepted";
   spdlog::debug("loop verified for keyframe {} with {}: {} projected matches, correction {:.2f} "
@@ -436,7 +437,9 @@ LoopVerification LoopClosing::verify(const std::shared_ptr<KeyFrame>& keyframe,
   {
     std::lock_guard lock(records_mutex_);
     counts_.few_projected += !enough_matches;
-    counts_.implausible += enough_matches && implausible;
+    counts_.implausible += enough_matches && !correction.translation_plausible;
+    counts_.implausible_rotation +=
+        enough_matches && correction.translation_plausible && !correction.rotation_plausible;
     counts_.not_in_covisibles += enough_matches && !implausible && !covisible.passed;
     counts_.accepted += out.accepted;
   }

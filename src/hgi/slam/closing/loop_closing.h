@@ -80,7 +80,8 @@ struct LoopCandidateRecord {
   int covisible_verified = 0;
   /// few_bow_matches, near_query (the candidate's region holds a neighbour of the query),
   /// ransac_failed, few_guided (no hypothesis reached the guided matches), not_tried (another candidate verified first),
-  /// few_projected, implausible, not_in_covisibles or accepted.
+  /// few_projected, implausible (moved too far), implausible_rotation, not_in_covisibles or
+  /// accepted.
   std::string outcome;
 };
 
@@ -89,6 +90,7 @@ struct LoopVerificationCounts {
   int queries = 0, with_candidates = 0, candidates = 0;
   int few_bow_matches = 0, ransac_failed = 0, few_inliers = 0, few_projected = 0, accepted = 0;
   int implausible = 0;  ///< correction too large for the path travelled
+  int implausible_rotation = 0;  ///< correction turns the query more than drift can
   int not_in_covisibles = 0;  ///< too few of the query's covisible keyframes see the loop
   int near_query = 0;  ///< the candidate's covisible region holds a neighbour of the query
   int few_guided = 0;  ///< RANSAC hypotheses with too few matches after the guided projection
