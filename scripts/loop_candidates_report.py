@@ -3,9 +3,10 @@
 loop_candidates.csv): every similarity that passed Sim(3) verification with its projected
 matches, correction and covisible-keyframe matches, true or false by ground truth, and how the
 covisible-keyframe check (LoopClosing.covisibleMinMatches / covisibleMinKeyFrames) would have
-decided on each for a grid of thresholds.
+decided on each for a grid of thresholds, and the bound on the correction's rotation
+(LoopClosing.maxCorrectionRotation) likewise.
 
-usage: loop_candidates_report.py RUN_DIR [RUN_DIR ...] [--false-m 10]
+usage: loop_candidates_report.py RUN_DIR [RUN_DIR ...] [--false-m 10] [--min-projected 80]
 
 The candidates are those of the runs as they ran (a loop rejected by a stricter rule would
 have changed the map after it), so the grid is an estimate for the later candidates."""
@@ -19,11 +20,36 @@ def load(run_dir):
         return [dict(r, run=os.path.basename(os.path.normpath(run_dir))) for r in csv.DictReader(f)]
 
 
+def rotation_table(verified, a):
+    """True kept / false kept by a bound on the correction's rotation, among the candidates with
+    the projected matches: the bound alone, and together with the correction-size check."""
+    counted = [r for r in verified if int(r["projected_matches"]) >= a.min_projected]
+    bounds = [2, 3, 5, 7.5, 10, 15, 20, 30, 45, 0]
+    print(f"\nrotation bound (LoopClosing.maxCorrectionRotation, degrees; 0 = off) on the {len(counted)} "
+          f"candidates with {a.min_projected} projected matches or more: true kept / false kept")
+    print("| bound | " + " | ".join(f"{b:g}" for b in bounds) + " |")
+    print("| --- |" + " --- |" * len(bounds))
+    for label, size_check in (("alone", False), ("with the correction-size check", True)):
+        cells = []
+        for b in bounds:
+            kept = [r for r in counted if (b <= 0 or float(r["rotation_deg"]) <= b)
+                    and (not size_check or a.max_correction <= 0 or r["_ratio"] <= a.max_correction)]
+            cells.append(f"{sum(not r['_false'] for r in kept)}/{sum(r['_false'] for r in kept)}")
+        print(f"| {label} | " + " | ".join(cells) + " |")
+    true_rot = [float(r["rotation_deg"]) for r in verified if not r["_false"]]
+    false_rot = [float(r["rotation_deg"]) for r in counted if r["_false"]]
+    if true_rot:
+        print(f"true candidates' rotation: {min(true_rot):.1f}-{max(true_rot):.1f} degrees ({len(true_rot)})")
+    if false_rot:
+        print(f"false candidates' rotation ({a.min_projected} projected or more): "
+              f"{min(false_rot):.1f}-{max(false_rot):.1f} degrees ({len(false_rot)})")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("runs", nargs="+")
     ap.add_argument("--false-m", type=float, default=10.0, help="ground-truth distance of a false pair")
-    ap.add_argument("--min-projected", type=int, default=40, help="LoopClosing.minProjectedMatches")
+    ap.add_argument("--min-projected", type=int, default=80, help="LoopClosing.minProjectedMatches")
     ap.add_argument("--max-correction", type=float, default=0.3, help="LoopClosing.maxCorrectionPerTravel")
     a = ap.parse_args()
     rows = [r for d in a.runs for r in load(d)]
@@ -50,6 +76,7 @@ def main():
         kept = [r for r in verified if int(r["projected_matches"]) >= t and r["_ratio"] <= (a.max_correction if a.max_correction > 0 else float("inf"))]
         cells.append(f"{sum(not r['_false'] for r in kept)}/{sum(r['_false'] for r in kept)}")
     print("| | " + " | ".join(cells) + " |")
+    rotation_table(verified, a)
     gated = [r for r in verified if r["_gated"]]
     n_true = sum(not r["_false"] for r in gated)
     n_false = sum(r["_false"] for r in gated)

@@ -75,6 +75,7 @@ TEST(SlamSettings, LoopCorrectionRotationBoundIsASetting) {
       io::Settings::FromString("%YAML:1.0\nLoopClosing.maxCorrectionRotation: 15\n"));
   EXPECT_DOUBLE_EQ(s.loop_closing.max_correction_rotation_deg, 15.0);
   EXPECT_DOUBLE_EQ(SlamSettings{}.loop_closing.max_correction_rotation_deg, 10.0);
+  EXPECT_DOUBLE_EQ(SlamSettings{}.loop_closing.max_correction_per_travel, 0.2);
   EXPECT_THROW(SlamSettings::FromSettings(io::Settings::FromString(
                    "%YAML:1.0\nLoopClosing.maxCorrectionRotation: -1\n")),
                InputError);

@@ -77,8 +77,10 @@ struct LoopClosingSettings {
   /// Ours, not ORB-SLAM2's: the correction may move the query keyframe by at most this
   /// fraction of the path the keyframes travelled since the matched one (drift grows with the
   /// path; a place that only looks the same, as the renders' repeated facades, is far off).
-  /// 0 turns the check off.
-  double max_correction_per_travel = 0.3;
+  /// 0.2 lies in the gap of the training renders' candidate tables (docs/SLAM.md, "False loops
+  /// at the automatic factor"): true loops 0.024-0.106, look-alikes 0.26 and more (0.3 before,
+  /// from the KITTI 06/07 look-alikes at 1.0). 0 turns the check off.
+  double max_correction_per_travel = 0.2;
   /// Ours, not ORB-SLAM2's: the correction may turn the query keyframe by at most this many
   /// degrees. A true loop corrects drift, and monocular drift in rotation is a few degrees over
   /// a loop; a look-alike elsewhere faces elsewhere. Chosen on the training renders' candidate
