@@ -6,7 +6,8 @@
 
 namespace hgi::bow {
 
-Database::Database(Scoring scoring) : scoring_(scoring) {}
+Database::Database(Scoring scoring, std::size_t words)
+    : scoring_(scoring), words_hint_(words), inverted_(words) {}
 
 EntryId Database::add(const BowVector& bow, FeatureVector features) {
   if (entries_.size() >= kAnyEntry) throw std::length_error("bow::Database: entry ids exhausted");
@@ -60,6 +61,7 @@ void Database::remove(EntryId id) {
 
 void Database::clear() {
   inverted_.clear();
+  inverted_.resize(words_hint_);
   entries_.clear();
   live_entries_ = 0;
   num_postings_ = 0;

@@ -32,8 +32,10 @@ struct QueryResult {
 
 class Database {
  public:
-  /// `scoring` must be the one the vectors were normalised for (the vocabulary's).
-  explicit Database(Scoring scoring = Scoring::kL1);
+  /// `scoring` must be the one the vectors were normalised for (the vocabulary's). `words`, the
+  /// vocabulary's size when known, sizes the inverted index once: grown on demand it doubles
+  /// its capacity, which for ORB-SLAM2's million-word vocabulary costs 41 MB more for good.
+  explicit Database(Scoring scoring = Scoring::kL1, std::size_t words = 0);
 
   Scoring scoring() const { return scoring_; }
   /// Number of entries present (added and not removed).
@@ -79,6 +81,7 @@ class Database {
   const Entry& liveEntry(EntryId id) const;
 
   Scoring scoring_;
+  std::size_t words_hint_;
   std::vector<PostingList> inverted_;  // indexed by word id, grown on demand
   std::vector<Entry> entries_;
   std::size_t live_entries_ = 0;

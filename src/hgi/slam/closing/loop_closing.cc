@@ -21,6 +21,7 @@
 #include "hgi/slam/data/map_point.h"
 #include "hgi/slam/mapping/local_mapping.h"
 #include "hgi/slam/place/place_recognizer.h"
+#include "hgi/util/memory.h"
 #include "hgi/util/thread_cpu_timer.h"
 
 namespace hgi::slam {
@@ -602,6 +603,12 @@ void LoopClosing::startGlobalBA(std::uint64_t loop_id) {
 }
 
 void LoopClosing::runGlobalBA(std::uint64_t loop_id) {
+  solveAndApplyGlobalBA(loop_id);
+  // The solve's problem is freed now: give its pages back rather than keep them resident.
+  ReturnFreedMemory();
+}
+
+void LoopClosing::solveAndApplyGlobalBA(std::uint64_t loop_id) {
   const auto start = std::chrono::steady_clock::now();
   const GlobalBAResult result =
       SolveGlobalBA(map_, settings_.global_ba_iterations, &gba_abort_, ba_);

@@ -168,6 +168,7 @@ class LoopClosing {
   double keyFramePath(std::uint64_t first, std::uint64_t last) const;
   void startGlobalBA(std::uint64_t loop_id);
   void runGlobalBA(std::uint64_t loop_id);
+  void solveAndApplyGlobalBA(std::uint64_t loop_id);
   void stopGlobalBA();
 
   LoopClosingSettings settings_;

@@ -1,6 +1,7 @@
 #include "hgi/slam/closing/loop_global_ba.h"
 
 #include <cmath>
+#include <cstdint>
 #include <deque>
 #include <mutex>
 #include <unordered_map>
@@ -17,11 +18,13 @@ namespace hgi::slam {
 
 namespace {
 
+// One observation, 32 bytes: the problem of a KITTI 00 loop has about 1.75 million of them,
+// held until the Ceres problem is built (keypoints are floats, so nothing is lost).
 struct Observation {
-  std::size_t pose, point;
-  Eigen::Vector2d uv;
-  double sqrt_information;
-  double fx, fy, cx, cy;
+  std::uint32_t pose, point;
+  float u, v;
+  int octave;
+  const CameraGeometry* camera;
 };
 
 }  // namespace
@@ -50,11 +53,9 @@ GlobalBAResult SolveGlobalBA(Map& map, int iterations, const std::atomic<bool>* 
         const auto it = pose_of.find(kf->id);
         if (it == pose_of.end() || kf->isBad()) continue;
         const cv::KeyPoint& kp = kf->keypoints[index];
-        const CameraGeometry& cam = *kf->camera;
         observations.push_back(
-            {it->second, j, {kp.pt.x, kp.pt.y},
-             std::sqrt(cam.inv_level_sigma2[static_cast<std::size_t>(kp.octave)]), cam.fx, cam.fy,
-             cam.cx, cam.cy});
+            {static_cast<std::uint32_t>(it->second), static_cast<std::uint32_t>(j), kp.pt.x,
+             kp.pt.y, kp.octave, kf->camera.get()});
         ++added;
       }
       if (added == 0) continue;
@@ -69,16 +70,25 @@ GlobalBAResult SolveGlobalBA(Map& map, int iterations, const std::atomic<bool>* 
   ceres::Problem::Options options;
   options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  // The residuals live in one deque (stable addresses, no allocation each), not one heap
+  // block per residual as Ceres' ownership would have it.
+  options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  std::deque<ReprojectionCost> costs;
   ceres::Problem problem(options);
   PoseManifold manifold;
   ceres::HuberLoss huber(std::sqrt(settings.chi2));
   std::vector<bool> used(poses.size(), false);
   for (const auto& o : observations) {
-    problem.AddResidualBlock(
-        new ReprojectionCost(o.uv, o.sqrt_information, o.fx, o.fy, o.cx, o.cy), &huber,
-        poses[o.pose].data, positions[o.point].data());
+    const CameraGeometry& cam = *o.camera;
+    costs.emplace_back(Eigen::Vector2d(o.u, o.v),
+                       std::sqrt(cam.inv_level_sigma2[static_cast<std::size_t>(o.octave)]), cam.fx,
+                       cam.fy, cam.cx, cam.cy);
+    problem.AddResidualBlock(&costs.back(), &huber, poses[o.pose].data,
+                             positions[o.point].data());
     used[o.pose] = true;
   }
+  // The copy is in the problem now; free it before the solve, the run's memory peak.
+  std::vector<Observation>().swap(observations);
   bool first = true;
   for (std::size_t k = 0; k < poses.size(); ++k) {
     if (!used[k]) continue;

@@ -30,7 +30,7 @@ BowPlaceRecognizer::BowPlaceRecognizer(std::shared_ptr<const bow::OrbVocabulary>
     : vocabulary_(std::move(vocabulary)),
       settings_(settings),
       matcher_(matcher),
-      database_(vocabulary_->scoring()) {}
+      database_(vocabulary_->scoring(), vocabulary_->numWords()) {}
 
 std::string BowPlaceRecognizer::name() const {
   return "bag of words (" + std::to_string(vocabulary_->numWords()) + " words, k " +
