@@ -42,13 +42,34 @@ LoopClosingSettings LoopClosingSettings::FromSettings(const io::Settings& s) {
       s.getInt("LoopClosing.covisibleMinKeyFrames", o.covisible.min_keyframes);
   o.essential_min_weight = s.getInt("LoopClosing.essentialMinWeight", o.essential_min_weight);
   o.essential_iterations = s.getInt("LoopClosing.essentialIterations", o.essential_iterations);
-  const std::string library = s.getString("LoopClosing.essentialSolver", "eigen");
+  const std::string library = s.getString(
+      "LoopClosing.essentialSolver",
+      o.essential_library == SparseLibrary::kSuiteSparse ? "suite_sparse" : "eigen");
   if (library == "suite_sparse")
     o.essential_library = SparseLibrary::kSuiteSparse;
   else if (library == "eigen")
     o.essential_library = SparseLibrary::kEigen;
   else
     throw InputError(s.path(), "LoopClosing.essentialSolver must be suite_sparse or eigen, not '" + library + "'");
+  o.essential_trust_region = s.getDouble("LoopClosing.essentialTrustRegion", o.essential_trust_region);
+  if (!(o.essential_trust_region > 0))
+    throw InputError(s.path(), "LoopClosing.essentialTrustRegion must be positive");
+  o.essential_function_tolerance =
+      s.getDouble("LoopClosing.essentialFunctionTolerance", o.essential_function_tolerance);
+  if (!(o.essential_function_tolerance >= 0))
+    throw InputError(s.path(), "LoopClosing.essentialFunctionTolerance must not be negative");
+  const std::string strategy = s.getString(
+      "LoopClosing.essentialStrategy", o.essential_strategy == TrustRegion::kDogleg ? "dogleg" : "lm");
+  if (strategy == "lm")
+    o.essential_strategy = TrustRegion::kLevenbergMarquardt;
+  else if (strategy == "dogleg")
+    o.essential_strategy = TrustRegion::kDogleg;
+  else
+    throw InputError(s.path(), "LoopClosing.essentialStrategy must be lm or dogleg, not '" + strategy + "'");
+  o.essential_solve_threads = s.getInt("LoopClosing.essentialSolveThreads", o.essential_solve_threads);
+  o.essential_update_threads = s.getInt("LoopClosing.essentialUpdateThreads", o.essential_update_threads);
+  if (o.essential_solve_threads < 1 || o.essential_update_threads < 1)
+    throw InputError(s.path(), "LoopClosing.essentialSolveThreads and essentialUpdateThreads must be at least 1");
   o.global_ba_iterations = s.getInt("LoopClosing.globalBAIterations", o.global_ba_iterations);
   o.global_ba = s.getBool("LoopClosing.globalBA", o.global_ba);
   return o;

@@ -85,8 +85,31 @@ struct LoopClosingSettings {
   float fuse_nn_ratio = 0.8f;        ///< ORBmatcher matcher(0.8)
   int essential_min_weight = 100;    ///< minFeat: covisibility edges of the essential graph
   int essential_iterations = 20;     ///< optimizer.optimize(20)
-  /// LoopClosing.essentialSolver: eigen (faster on our graphs) or suite_sparse (CHOLMOD).
-  SparseLibrary essential_library = SparseLibrary::kEigen;
+  /// The essential graph's solver, measured on bench/pose_graph_bench's 2600-keyframe graph
+  /// (32k edges, KITTI 00's last corrections; docs/SLAM.md "Essential graph at 2600 keyframes").
+  /// LoopClosing.essentialSolver: suite_sparse (CHOLMOD, g2o's CholmodSolver in ORB-SLAM2) or
+  /// eigen: 4.6 s against 6.8 s CPU at Ceres' defaults, the same steps.
+  SparseLibrary essential_library = SparseLibrary::kSuiteSparse;
+  /// LoopClosing.essentialTrustRegion: Levenberg-Marquardt's first trust region. The graph is
+  /// close to linear: a near Gauss-Newton start (1e8) ends in 4 iterations where Ceres' default
+  /// (1e4) takes 14, at the same cost (0.4631) and trajectory (5 mm of map units apart).
+  double essential_trust_region = 1e8;
+  /// LoopClosing.essentialFunctionTolerance: stop once an iteration lowers the cost by less
+  /// than this share of it. ORB-SLAM2 always runs 20; 1e-4 saves the last of Ceres' default
+  /// 1e-6's 5 iterations (1.16 s against 1.70 s CPU), the trajectory 5.3 mm of map units
+  /// from the 14-iteration one (1e-6: 4.1 mm).
+  double essential_function_tolerance = 1e-4;
+  /// LoopClosing.essentialStrategy: lm (ORB-SLAM2's g2o Levenberg) or dogleg (1.31 s, its
+  /// trajectory 0.12 map units from the converged one).
+  TrustRegion essential_strategy = TrustRegion::kLevenbergMarquardt;
+  /// LoopClosing.essentialSolveThreads: Ceres' threads. 1: a parallel cost sum may round
+  /// differently run to run, and sequential runs stay reproducible; the Jacobians are a fifth
+  /// of the solve, and 2 threads took more CPU (1.34 s) on the bench. CHOLMOD's OpenMP
+  /// threads are its own.
+  int essential_solve_threads = 1;
+  /// LoopClosing.essentialUpdateThreads: threads moving the map points after the graph. Local
+  /// mapping is stopped during the correction (ORB-SLAM2's CorrectLoop), so its core is free.
+  int essential_update_threads = 2;
   int global_ba_iterations = 10;     ///< RunGlobalBundleAdjustment: GlobalBundleAdjustemnt(10)
   bool global_ba = true;             ///< off only for experiments
   std::size_t queue_capacity = 64;   ///< keyframes waiting for loop detection

@@ -1,9 +1,11 @@
 #include "hgi/slam/closing/essential_graph.h"
 
 #include <algorithm>
+#include <chrono>
 #include <unordered_map>
 #include <utility>
 
+#include "hgi/bow/parallel_for.h"
 #include "hgi/slam/closing/pose_graph.h"
 #include "hgi/slam/data/keyframe.h"
 #include "hgi/slam/data/map.h"
@@ -11,6 +13,12 @@
 #include "hgi/util/thread_cpu_timer.h"
 
 namespace hgi::slam {
+
+namespace {
+/// Below this many points a second thread costs more than it saves (a thread start is ~50 us,
+/// a point's update ~1 us).
+constexpr std::size_t kMinPointsPerThread = 5000;
+}  // namespace
 
 geometry::SE3 ToSE3(const geometry::Sim3& S_cw) {
   return geometry::SE3(S_cw.rotation(), S_cw.translation() / S_cw.scale());
@@ -94,45 +102,63 @@ EssentialGraphStats OptimizeEssentialGraph(Map& map, const EssentialGraphInput& 
   PoseGraphSettings pg;
   pg.iterations = settings.iterations;
   pg.library = settings.library;
+  pg.function_tolerance = settings.function_tolerance;
+  pg.strategy = settings.strategy;
+  pg.initial_trust_region_radius = settings.initial_trust_region_radius;
+  pg.threads = settings.solve_threads;
   PoseGraphReport report;
   stats.final_cost = OptimizePoseGraph(graph, pg, &report);
   stats.iterations = report.iterations;
   stats.problem_ms = report.build_cpu_ms;
   stats.solve_ms = report.solve_cpu_ms;
+  stats.solve_wall_ms = 1e3 * report.total_s;
   timer.restart();
+  const auto update_start = std::chrono::steady_clock::now();
 
   for (std::size_t k = 0; k < keyframes.size(); ++k) keyframes[k]->setPose(ToSE3(graph.nodes[k]));
-  // Points follow the keyframe they were corrected with, or their reference keyframe.
-  for (const auto& point : map.mapPoints()) {
-    if (point->isBad()) continue;
-    std::uint64_t reference = 0;
-    const auto it = input.corrected_point_reference.find(point->id);
-    if (it != input.corrected_point_reference.end()) {
-      reference = it->second;
-    } else {
-      const auto ref = point->referenceKeyFrame();
-      if (!ref) continue;
-      reference = ref->id;
-    }
-    const auto n = node_of.find(reference);
-    if (n == node_of.end()) {
-      // A culled reference: follow the first observing keyframe in the graph instead.
-      bool found = false;
-      for (const auto& [kf, index] : point->observations()) {
-        (void)index;
-        const auto m = node_of.find(kf->id);
-        if (m == node_of.end()) continue;
-        point->setPosition(graph.nodes[m->second].inverse() * (initial[m->second] * point->position()));
-        found = true;
-        break;
+  // Points follow the keyframe they were corrected with, or their reference keyframe. Each
+  // point reads only the keyframes' new poses and writes only itself: any split is the same.
+  // A point of keyframe k moves by S_kw(new)^-1 S_kw(old): one similarity per keyframe.
+  std::vector<geometry::Sim3> moves;
+  moves.reserve(keyframes.size());
+  for (std::size_t k = 0; k < keyframes.size(); ++k) moves.push_back(graph.nodes[k].inverse() * initial[k]);
+  const auto points = map.mapPoints();
+  const auto update = [&](std::size_t begin, std::size_t end) {
+    for (std::size_t p = begin; p < end; ++p) {
+      const auto& point = points[p];
+      if (point->isBad()) continue;
+      std::uint64_t reference = 0;
+      const auto it = input.corrected_point_reference.find(point->id);
+      if (it != input.corrected_point_reference.end()) {
+        reference = it->second;
+      } else {
+        const auto ref = point->referenceKeyFrame();
+        if (!ref) continue;
+        reference = ref->id;
       }
-      if (found) point->updateNormalAndDepth();
-      continue;
+      const auto n = node_of.find(reference);
+      if (n == node_of.end()) {
+        // A culled reference: follow the first observing keyframe in the graph instead.
+        bool found = false;
+        for (const auto& [kf, index] : point->observations()) {
+          (void)index;
+          const auto m = node_of.find(kf->id);
+          if (m == node_of.end()) continue;
+          point->setPosition(moves[m->second] * point->position());
+          found = true;
+          break;
+        }
+        if (found) point->updateNormalAndDepth();
+        continue;
+      }
+      point->setPosition(moves[n->second] * point->position());
+      point->updateNormalAndDepth();
     }
-    point->setPosition(graph.nodes[n->second].inverse() * (initial[n->second] * point->position()));
-    point->updateNormalAndDepth();
-  }
+  };
+  bow::ParallelFor(points.size(), settings.update_threads, kMinPointsPerThread, update);
   stats.update_ms = timer.elapsedMs();
+  stats.update_wall_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - update_start).count();
   return stats;
 }
 

@@ -33,7 +33,15 @@ struct EssentialGraphInput {
 struct EssentialGraphSettings {
   int min_weight = 100;  ///< covisibility edges of the essential graph (minFeat)
   int iterations = 20;
-  SparseLibrary library = SparseLibrary::kEigen;  ///< see PoseGraphSettings
+  /// The solver's choices, as PoseGraphSettings documents them; the loop closing's defaults
+  /// are in LoopClosingSettings.
+  SparseLibrary library = SparseLibrary::kEigen;
+  double function_tolerance = 1e-6;
+  double initial_trust_region_radius = 1e4;
+  TrustRegion strategy = TrustRegion::kLevenbergMarquardt;
+  int solve_threads = 1;
+  /// Threads moving the map points afterwards (each point alone: the result is the same).
+  int update_threads = 1;
 };
 
 struct EssentialGraphStats {
@@ -43,6 +51,8 @@ struct EssentialGraphStats {
   /// CPU ms of this thread: collecting the graph from the map, adding the residual blocks,
   /// Ceres' solve, moving keyframes and points.
   double graph_ms = 0, problem_ms = 0, solve_ms = 0, update_ms = 0;
+  /// Wall ms of the solve and of the update (with threads, the CPU ms above are one thread's).
+  double solve_wall_ms = 0, update_wall_ms = 0;
 };
 
 /// Optimises and writes the result into the map; the caller holds map.update_mutex.

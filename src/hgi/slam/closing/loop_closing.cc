@@ -543,10 +543,18 @@ void LoopClosing::correct(const std::shared_ptr<KeyFrame>& keyframe, LoopVerific
   eg.min_weight = settings_.essential_min_weight;
   eg.iterations = settings_.essential_iterations;
   eg.library = settings_.essential_library;
+  eg.function_tolerance = settings_.essential_function_tolerance;
+  eg.initial_trust_region_radius = settings_.essential_trust_region;
+  eg.strategy = settings_.essential_strategy;
+  eg.solve_threads = settings_.essential_solve_threads;
+  eg.update_threads = settings_.essential_update_threads;
+  const auto graph_start = std::chrono::steady_clock::now();
   const EssentialGraphStats stats = OptimizeEssentialGraph(map_, graph, eg);
   loop.matched->addLoopEdge(keyframe);
   keyframe->addLoopEdge(loop.matched);
   const double graph_ms = graph_timer.elapsedMs();
+  const double graph_wall_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - graph_start).count();
   map_lock.unlock();
   pause.unlock();  // local mapping goes on; the global BA pauses it again to write its result
 
@@ -567,12 +575,14 @@ void LoopClosing::correct(const std::shared_ptr<KeyFrame>& keyframe, LoopVerific
       "loop: keyframe {} (frame {}) with keyframe {} (frame {}): {} BoW matches, {} Sim(3) "
       "inliers, {} projected matches, scale {:.3f}, moved {:.2f} over a path of {:.1f}, {} fused; "
       "correction {:.0f} ms, essential graph {:.0f} ms ({} nodes, {} edges, cost {:.3g} -> {:.3g} in {} "
-      "iterations; graph {:.0f}, problem {:.0f}, solve {:.0f}, update {:.0f} ms)",
+      "iterations; graph {:.0f}, problem {:.0f}, solve {:.0f}, update {:.0f} ms; wall {:.0f} ms: "
+      "solve {:.0f}, update {:.0f})",
       r.query_keyframe, r.query_frame, r.matched_keyframe, r.matched_frame, r.bow_matches,
       r.sim3_inliers, r.projected_matches, r.scale, r.correction_m, r.travel, fused,
       correction_ms, graph_ms, stats.nodes,
       stats.edges, stats.initial_cost, stats.final_cost, stats.iterations, stats.graph_ms,
-      stats.problem_ms, stats.solve_ms, stats.update_ms);
+      stats.problem_ms, stats.solve_ms, stats.update_ms, graph_wall_ms, stats.solve_wall_ms,
+      stats.update_wall_ms);
   {
     std::lock_guard lock(records_mutex_);
     loops_.push_back(r);

@@ -62,6 +62,10 @@ double OptimizePoseGraph(PoseGraph& graph, const PoseGraphSettings& settings,
   solver.num_threads = settings.threads;
   solver.logging_type = ceres::SILENT;
   solver.initial_trust_region_radius = settings.initial_trust_region_radius;
+  solver.function_tolerance = settings.function_tolerance;
+  solver.trust_region_strategy_type = settings.strategy == TrustRegion::kDogleg
+                                          ? ceres::DOGLEG
+                                          : ceres::LEVENBERG_MARQUARDT;
   const double build_ms = build_timer.elapsedMs();
   const ThreadCpuTimer solve_timer;
   ceres::Solver::Summary summary;
@@ -74,6 +78,7 @@ double OptimizePoseGraph(PoseGraph& graph, const PoseGraphSettings& settings,
     report->jacobian_s = summary.jacobian_evaluation_time_in_seconds;
     report->residual_s = summary.residual_evaluation_time_in_seconds;
     report->iterations = static_cast<int>(summary.iterations.size());
+    report->rejected_steps = summary.num_unsuccessful_steps;
     report->initial_cost = summary.initial_cost;
     report->final_cost = summary.final_cost;
     report->library = ceres::SparseLinearAlgebraLibraryTypeToString(

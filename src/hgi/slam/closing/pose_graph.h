@@ -30,24 +30,31 @@ struct PoseGraph {
 };
 
 /// The sparse Cholesky behind the Levenberg-Marquardt steps: Eigen's simplicial factorisation,
-/// or CHOLMOD (SuiteSparse, what g2o's CholmodSolver in ORB-SLAM2 uses). On the essential graph
-/// of a 2200-keyframe loop Eigen is the faster here (bench/pose_graph_bench, docs/BENCHMARKS.md);
-/// CHOLMOD may pay off on larger or denser graphs.
+/// or CHOLMOD (SuiteSparse, what g2o's CholmodSolver in ORB-SLAM2 uses). On the 2200-keyframe
+/// graph of session 4 they were even; on the 2600-keyframe bench graph of KITTI 00's density
+/// CHOLMOD's supernodal factorisation takes two thirds of Eigen's time (bench/pose_graph_bench,
+/// docs/SLAM.md "Essential graph at 2600 keyframes"), and the loop closing takes it.
 enum class SparseLibrary { kSuiteSparse, kEigen };
 
 /// The edges' Jacobians: closed form (sim3_edge_cost.h) or Ceres' autodiff of the same
 /// residual (the reference the analytic ones are tested against, and the benchmark's baseline).
 enum class EdgeJacobians { kAnalytic, kAutoDiff };
 
+/// The trust-region strategy: Levenberg-Marquardt (g2o's OptimizationAlgorithmLevenberg in
+/// ORB-SLAM2's essential graph) or Powell's dogleg.
+enum class TrustRegion { kLevenbergMarquardt, kDogleg };
+
 struct PoseGraphSettings {
   int iterations = 20;  ///< ORB-SLAM2's optimizer.optimize(20)
+  /// Threads of the Jacobian evaluation and of the normal equations' products.
   int threads = 1;
+  /// Stop when an iteration lowers the cost by less than this share of it; Ceres' default.
+  double function_tolerance = 1e-6;
+  TrustRegion strategy = TrustRegion::kLevenbergMarquardt;
   SparseLibrary library = SparseLibrary::kEigen;
   EdgeJacobians jacobians = EdgeJacobians::kAnalytic;
   /// Levenberg-Marquardt's first trust region (damping 1 / radius on the scaled diagonal);
-  /// Ceres' default. On the synthetic 2200-keyframe loop a near Gauss-Newton start (1e8) ends
-  /// 20 iterations far lower (bench/pose_graph_bench, docs/BENCHMARKS.md); real corrections
-  /// start close to their optimum, so the default stays until the SLAM runs are compared.
+  /// Ceres' default. The loop closing starts near Gauss-Newton (LoopClosingSettings).
   double initial_trust_region_radius = 1e4;
 };
 
@@ -58,6 +65,7 @@ struct PoseGraphReport {
   double total_s = 0, linear_solver_s = 0, jacobian_s = 0, residual_s = 0;
   double initial_cost = 0, final_cost = 0;
   int iterations = 0;
+  int rejected_steps = 0;  ///< steps that raised the cost (each one still factorised)
   std::string library;  ///< the sparse library used
 };
 

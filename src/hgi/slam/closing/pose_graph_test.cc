@@ -3,6 +3,7 @@
 #include <cmath>
 #include <random>
 
+#include "hgi/slam/closing/closing_settings.h"
 #include "hgi/slam/closing/pose_graph.h"
 
 namespace hgi::slam {
@@ -110,6 +111,53 @@ TEST(PoseGraph, ClosesASyntheticDriftingLoop) {
   // The correction removes at least 80% of the error (the drift spreads evenly over the loop).
   EXPECT_LT(after, before / 5);
   EXPECT_LT(cost_after, 0.01 * cost_before);
+}
+
+TEST(PoseGraph, LoopClosingDefaultsStopEarlyAtTheSameCorrection) {
+  // The loop closing's solver (a near Gauss-Newton first step, stopping once an iteration gains
+  // less than 1e-4 of the cost, CHOLMOD) against Ceres' defaults run to convergence (tolerance
+  // 1e-12, 100 iterations): the same drift-corrected trajectory in fewer iterations.
+  std::vector<geometry::Sim3> truth;
+  PoseGraph converged = DriftingCircle(&truth);
+  PoseGraph fast = converged;
+  PoseGraphSettings reference;
+  reference.iterations = 100;
+  reference.function_tolerance = 1e-12;
+  PoseGraphReport reference_report;
+  const double converged_cost = OptimizePoseGraph(converged, reference, &reference_report);
+
+  const LoopClosingSettings loop;
+  PoseGraphSettings settings;
+  settings.iterations = loop.essential_iterations;
+  settings.library = loop.essential_library;
+  settings.function_tolerance = loop.essential_function_tolerance;
+  settings.initial_trust_region_radius = loop.essential_trust_region;
+  settings.strategy = loop.essential_strategy;
+  PoseGraphReport report;
+  const double fast_cost = OptimizePoseGraph(fast, settings, &report);
+  std::printf("defaults: %d iterations, cost %.6g, RMSE %.4f m; converged: %d iterations, cost %.6g, RMSE %.4f m\n",
+              report.iterations, fast_cost, PositionRmse(fast, truth), reference_report.iterations,
+              converged_cost, PositionRmse(converged, truth));
+  EXPECT_LT(report.iterations, reference_report.iterations);
+  // Within 1% of the converged cost and 1 cm of its trajectory on a 50 m circle whose drift
+  // was metres (ClosesASyntheticDriftingLoop).
+  EXPECT_LT(fast_cost, 1.01 * converged_cost + 1e-9);
+  double sum = 0;
+  for (std::size_t k = 0; k < truth.size(); ++k)
+    sum += (fast.nodes[k].inverse().translation() - converged.nodes[k].inverse().translation()).squaredNorm();
+  EXPECT_LT(std::sqrt(sum / static_cast<double>(truth.size())), 0.01);
+}
+
+TEST(PoseGraph, DoglegReachesTheSameOptimum) {
+  std::vector<geometry::Sim3> truth;
+  PoseGraph lm = DriftingCircle(&truth);
+  PoseGraph dogleg = lm;
+  PoseGraphSettings settings;
+  const double lm_cost = OptimizePoseGraph(lm, settings);
+  settings.strategy = TrustRegion::kDogleg;
+  const double dogleg_cost = OptimizePoseGraph(dogleg, settings);
+  EXPECT_NEAR(dogleg_cost, lm_cost, 0.01 * lm_cost + 1e-9);
+  EXPECT_NEAR(PositionRmse(dogleg, truth), PositionRmse(lm, truth), 0.01);
 }
 
 }  // namespace
