@@ -73,7 +73,7 @@ void WriteTrackingLog(const std::string& path, const std::vector<slam::FrameReco
   std::ofstream out(path);
   if (!out) throw InputError(path, "cannot write");
   out << "frame,timestamp,state,method,initial_matches,local_candidates,local_matches,inliers,"
-         "keyframe,relocalized,map_reset,orb_ms,track_ms,status\n";
+         "keyframe,relocalized,map_reset,keypoints,orb_ms,track_ms,status\n";
   for (const auto& r : records) {
     std::string status = r.status;
     for (char& c : status)
@@ -81,7 +81,7 @@ void WriteTrackingLog(const std::string& path, const std::vector<slam::FrameReco
     out << r.frame_id << ',' << std::fixed << r.timestamp << ',' << slam::ToString(r.state) << ','
         << r.method << ',' << r.initial_matches << ',' << r.local_candidates << ','
         << r.local_matches << ',' << r.inliers << ',' << r.keyframe << ',' << r.relocalized << ','
-        << r.map_reset << ',' << r.orb_ms << ',' << r.track_ms << ",\"" << status << "\"\n";
+        << r.map_reset << ',' << r.keypoints << ',' << r.orb_ms << ',' << r.track_ms << ",\"" << status << "\"\n";
   }
 }
 

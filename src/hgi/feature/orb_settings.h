@@ -13,6 +13,11 @@ struct OrbSettings {
   int num_levels = 8;          ///< ORBextractor.nLevels
   int initial_fast_threshold = 20;  ///< ORBextractor.iniThFAST
   int min_fast_threshold = 7;       ///< ORBextractor.minThFAST
+  /// While a monocular map is not initialised, frames are extracted with this many times the
+  /// features (ORB-SLAM2's Tracking: mpIniORBextractor = new ORBextractor(2*nFeatures, ...),
+  /// used in GrabImageMonocular while NOT_INITIALIZED or NO_IMAGES_YET; ORB-SLAM2 has no key).
+  /// ORBextractor.initialFeatureFactor (ours); 1 = the tracking extractor throughout.
+  double initial_feature_factor = 2.0;
   /// Diagnostic only: Gaussian noise of this sigma (level-0 pixels, times the level's scale)
   /// added to every keypoint position, from a fixed seed; measures how the map's scale
   /// depends on keypoint noise (docs/SLAM.md). ORBextractor.positionNoise; 0 = none.
@@ -23,6 +28,8 @@ struct OrbSettings {
   SubPixelSettings sub_pixel;
 
   static OrbSettings FromSettings(const io::Settings& s);
+  /// The settings of the initial extractor: num_features times initial_feature_factor.
+  OrbSettings initialExtractorSettings() const;
 };
 
 }  // namespace hgi::feature

@@ -8,6 +8,9 @@ InitializerSettings InitializerSettings::FromSettings(const io::Settings& s) {
   o.match_window = static_cast<float>(s.getDouble("Initializer.matchWindow", o.match_window));
   o.exhaustive_matching = s.getBool("Initializer.exhaustiveMatching", o.exhaustive_matching);
   o.ransac_iterations = s.getInt("Initializer.ransacIterations", o.ransac_iterations);
+  o.refit_rounds = s.getInt("Initializer.refitRounds", o.refit_rounds);
+  o.essential_fundamental =
+      s.getBool("Initializer.essentialFundamental", o.essential_fundamental);
   o.homography_score_ratio =
       static_cast<float>(s.getDouble("Initializer.homographyScoreRatio", o.homography_score_ratio));
   o.min_parallax_deg =

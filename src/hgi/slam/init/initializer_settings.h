@@ -25,6 +25,14 @@ struct InitializerSettings {
   int ransac_iterations = 200;       ///< Initializer max iterations (200)
   /// Least-squares re-fits of the best model on its inliers (0: ORB-SLAM2's plain RANSAC).
   int refit_rounds = 3;
+  /// Score and keep fundamental matrices of camera motions: each RANSAC fit's K^T F K gets
+  /// equal non-zero singular values (ProjectToEssential) before it is scored. ORB-SLAM2 scores
+  /// the plain eight-point F and decomposes its E as it is; where the translation is small
+  /// against the noise (a car starting slowly), that E is off an essential matrix by as much
+  /// as the motion's own signal (singular values 0.86-0.95 apart on the start of the KITTI 07
+  /// training render k07s2004), and the triangulation by its (R, t) leaves every inlier of the
+  /// F over the 2-pixel reprojection bound: "0 points", parallax jumping between frames.
+  bool essential_fundamental = true;
   std::uint32_t ransac_seed = 0;  ///< DUtils::Random::SeedRandOnce(0): reproducible
   /// Homography chosen when SH / (SH + SF) exceeds this. ORB-SLAM3's TwoViewReconstruction
   /// raised ORB-SLAM2's 0.40 to 0.50. A turning car with little translation (the start of

@@ -69,7 +69,8 @@ InitializationOutcome MapInitializer::process(Frame& frame, Map& map,
   status.setf(std::ios::fixed);
   status.precision(2);
   status << matches << " matches with frame " << reference_->id << ", " << result.model
-         << " (H ratio " << result.score_ratio << "), parallax " << result.parallax_deg << " deg, "
+         << " (H ratio " << result.score_ratio << ", H/F inliers " << result.homography_inliers
+         << "/" << result.fundamental_inliers << "), parallax " << result.parallax_deg << " deg, "
          << result.good_points << " points";
   if (!result.success) {
     status << ": " << result.reason;

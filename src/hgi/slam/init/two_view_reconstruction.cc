@@ -134,6 +134,16 @@ MotionCheck CheckMotion(const Eigen::Matrix3d& R, const Eigen::Vector3d& t,
 
 }  // namespace
 
+Eigen::Matrix3d ProjectToEssential(const Eigen::Matrix3d& F21, const Eigen::Matrix3d& K) {
+  const Eigen::Matrix3d E = K.transpose() * F21 * K;
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(E, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const double s = 0.5 * (svd.singularValues()(0) + svd.singularValues()(1));
+  const Eigen::Matrix3d E_essential =
+      svd.matrixU() * Eigen::Vector3d(s, s, 0).asDiagonal() * svd.matrixV().transpose();
+  const Eigen::Matrix3d K_inv = K.inverse();
+  return K_inv.transpose() * E_essential * K_inv;
+}
+
 Eigen::Matrix3d NormalizePoints(const std::vector<Eigen::Vector2d>& points,
                                 std::vector<Eigen::Vector2d>* normalized) {
   Eigen::Vector2d mean = Eigen::Vector2d::Zero();
@@ -300,6 +310,13 @@ TwoViewResult TwoViewReconstruction::reconstruct(const std::vector<cv::KeyPoint>
   const Eigen::Matrix3d T1 = NormalizePoints(c.p1, &n1);
   const Eigen::Matrix3d T2 = NormalizePoints(c.p2, &n2);
   const Eigen::Matrix3d T2_inv = T2.inverse();
+  // The fundamental matrix of normalised points, back in pixels, optionally made the
+  // fundamental matrix of a camera motion (InitializerSettings::essential_fundamental).
+  const auto fundamental = [&](const std::vector<Eigen::Vector2d>& s1,
+                               const std::vector<Eigen::Vector2d>& s2) {
+    const Eigen::Matrix3d F21 = T2.transpose() * FundamentalEightPoint(s1, s2) * T1;
+    return settings_.essential_fundamental ? ProjectToEssential(F21, K_) : F21;
+  };
 
   // Homography and fundamental matrix RANSAC run in parallel on the same minimal sets.
   const auto find_homography = [&] {
@@ -328,7 +345,7 @@ TwoViewResult TwoViewReconstruction::reconstruct(const std::vector<cv::KeyPoint>
         s1[j] = n1[set[j]];
         s2[j] = n2[set[j]];
       }
-      const Eigen::Matrix3d F21 = T2.transpose() * FundamentalEightPoint(s1, s2) * T1;
+      const Eigen::Matrix3d F21 = fundamental(s1, s2);
       const double sf = ScoreFundamental(F21, c, settings_.sigma, settings_.fundamental_chi2,
                                          settings_.fundamental_score_chi2, &inliers);
       if (sf > best.score) best = {F21, sf, inliers};
@@ -349,7 +366,7 @@ TwoViewResult TwoViewReconstruction::reconstruct(const std::vector<cv::KeyPoint>
       if (s1.size() < kMinimalSet) break;
       const Eigen::Matrix3d M =
           homography ? Eigen::Matrix3d(T2_inv * HomographyDlt(s1, s2) * T1)
-                     : Eigen::Matrix3d(T2.transpose() * FundamentalEightPoint(s1, s2) * T1);
+                     : fundamental(s1, s2);
       const double score =
           homography ? ScoreHomography(M, c, settings_.sigma, settings_.homography_chi2, &inliers)
                      : ScoreFundamental(M, c, settings_.sigma, settings_.fundamental_chi2,
@@ -365,6 +382,8 @@ TwoViewResult TwoViewReconstruction::reconstruct(const std::vector<cv::KeyPoint>
   const ModelScore best_f = fundamental_future.get();
   const double total = best_h.score + best_f.score;
   result.score_ratio = total > 0 ? static_cast<float>(best_h.score / total) : 0.0f;
+  result.homography_inliers = best_h.count();
+  result.fundamental_inliers = best_f.count();
 
   const double th2 = 4.0 * settings_.sigma * settings_.sigma;
   MotionCheck chosen;

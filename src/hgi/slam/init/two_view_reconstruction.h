@@ -26,6 +26,7 @@ struct TwoViewResult {
   float score_ratio = 0;   ///< SH / (SH + SF)
   float parallax_deg = 0;  ///< of the chosen hypothesis
   int inliers = 0;         ///< of the chosen model
+  int homography_inliers = 0, fundamental_inliers = 0;  ///< of each model's best RANSAC fit
   int good_points = 0;     ///< triangulated by the best hypothesis
   std::string reason;      ///< empty on success
 };
@@ -55,6 +56,9 @@ Eigen::Matrix3d HomographyDlt(const std::vector<Eigen::Vector2d>& p1,
 /// Eight-point fundamental matrix x2^T F21 x1 = 0, rank 2 enforced.
 Eigen::Matrix3d FundamentalEightPoint(const std::vector<Eigen::Vector2d>& p1,
                                       const std::vector<Eigen::Vector2d>& p2);
+/// The fundamental matrix of the essential matrix K^T F21 K with its two non-zero singular
+/// values made equal: the closest one a camera motion (R, t) gives (Hartley-Zisserman 9.6.1).
+Eigen::Matrix3d ProjectToEssential(const Eigen::Matrix3d& F21, const Eigen::Matrix3d& K);
 /// The four (R, t) from an essential matrix: (R1, t), (R2, t), (R1, -t), (R2, -t).
 void DecomposeEssential(const Eigen::Matrix3d& E, Eigen::Matrix3d* R1, Eigen::Matrix3d* R2,
                         Eigen::Vector3d* t);

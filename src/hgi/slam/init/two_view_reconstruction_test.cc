@@ -86,6 +86,34 @@ TEST(TwoViewReconstruction, EssentialAndHomographyDecompositionContainTheTrueMot
   EXPECT_TRUE(found);
 }
 
+TEST(TwoViewReconstruction, ProjectionToEssentialKeepsMotionsAndMendsOthers) {
+  Eigen::Matrix3d K;
+  K << 500, 0, 320, 0, 500, 240, 0, 0, 1;
+  const Eigen::Matrix3d K_inv = K.inverse();
+  const Eigen::Matrix3d R =
+      Eigen::AngleAxisd(0.03, Eigen::Vector3d(0.1, 1, 0.2).normalized()).toRotationMatrix();
+  const Eigen::Vector3d t = Eigen::Vector3d(0.1, 0.02, 1).normalized();
+  const Eigen::Matrix3d E = geometry::Hat(t) * R;
+  const Eigen::Matrix3d F = K_inv.transpose() * E * K_inv;
+  const auto same_up_to_scale = [](const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
+    const Eigen::Matrix3d an = a / a.norm(), bn = b / b.norm();
+    return std::min((an - bn).norm(), (an + bn).norm());
+  };
+  // A camera motion's fundamental matrix is its own projection.
+  EXPECT_LT(same_up_to_scale(ProjectToEssential(F, K), F), 1e-9);
+  // Singular values 1 and 0.9 (the 0.86-0.95 of k07s2004's small baselines) become equal; the
+  // singular vectors, hence the decomposed motion, stay.
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(E, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const Eigen::Matrix3d E_off =
+      svd.matrixU() * Eigen::Vector3d(1.0, 0.9, 0).asDiagonal() * svd.matrixV().transpose();
+  const Eigen::Matrix3d F_off = K_inv.transpose() * E_off * K_inv;
+  const Eigen::Matrix3d mended = K.transpose() * ProjectToEssential(F_off, K) * K;
+  const Eigen::Vector3d sv = Eigen::JacobiSVD<Eigen::Matrix3d>(mended).singularValues();
+  EXPECT_NEAR(sv(1) / sv(0), 1.0, 1e-9);
+  EXPECT_NEAR(sv(2) / sv(0), 0.0, 1e-9);
+  EXPECT_LT(same_up_to_scale(mended, E), 1e-9);
+}
+
 // Runs the map initialiser on two images: matching, two-view reconstruction, map creation and
 // full bundle adjustment. Returns T_21 as estimated (translation up to scale).
 std::optional<geometry::SE3> Initialize(const cv::Mat& img1, const cv::Mat& img2,

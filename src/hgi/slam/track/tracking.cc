@@ -56,6 +56,7 @@ Tracking::Tracking(const geometry::PinholeCamera& camera, const SlamSettings& se
                    PlaceRecognizer& place, LocalMapping& mapping)
     : settings_(settings),
       extractor_(settings.orb),
+      initial_extractor_(settings.orb.initialExtractorSettings()),
       camera_(CameraGeometry::Create(camera, extractor_)),
       map_(map),
       place_(place),
@@ -76,8 +77,12 @@ FrameRecord Tracking::track(const cv::Mat& gray, double timestamp) {
   record.frame_id = next_frame_id_;
   record.timestamp = timestamp;
   ThreadCpuTimer orb_timer;
-  feature::OrbFeatures features = extractor_.extract(gray);
+  // Only the feature count differs, so frames of either extractor share one camera geometry.
+  const feature::OrbExtractor& extractor =
+      state_ == TrackingState::kNotInitialized ? initial_extractor_ : extractor_;
+  feature::OrbFeatures features = extractor.extract(gray);
   record.orb_ms = orb_timer.elapsedMs();
+  record.keypoints = static_cast<int>(features.keypoints.size());
   Frame frame(next_frame_id_++, timestamp, std::move(features), camera_);
 
   // Recordings: the frame after a keyframe waits until local mapping has finished it, so every

@@ -45,6 +45,7 @@ struct FrameRecord {
   bool keyframe = false;
   bool relocalized = false;
   bool map_reset = false;
+  int keypoints = 0;                  ///< extracted (the initial extractor's while initialising)
   double orb_ms = 0;                  ///< thread CPU time of ORB extraction
   double track_ms = 0;                ///< thread CPU time of the whole frame, extraction included
   std::string status;                 ///< initialiser status while not initialised
@@ -105,6 +106,8 @@ class Tracking {
 
   SlamSettings settings_;
   feature::OrbExtractor extractor_;
+  /// Extracts while the map is not initialised (OrbSettings::initial_feature_factor).
+  feature::OrbExtractor initial_extractor_;
   std::shared_ptr<const CameraGeometry> camera_;
   Map& map_;
   PlaceRecognizer& place_;
