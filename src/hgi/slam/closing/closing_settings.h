@@ -77,8 +77,18 @@ struct LoopClosingSettings {
   /// Ours, not ORB-SLAM2's: the correction may move the query keyframe by at most this
   /// fraction of the path the keyframes travelled since the matched one (drift grows with the
   /// path; a place that only looks the same, as the renders' repeated facades, is far off).
-  /// 0 turns the check off.
-  double max_correction_per_travel = 0.3;
+  /// 0.2 lies in the gap of the training renders' candidate tables (docs/SLAM.md, "False loops
+  /// at the automatic factor"): true loops 0.024-0.106, look-alikes 0.26 and more (0.3 before,
+  /// from the KITTI 06/07 look-alikes at 1.0). 0 turns the check off.
+  double max_correction_per_travel = 0.2;
+  /// Ours, not ORB-SLAM2's: the correction may turn the query keyframe by at most this many
+  /// degrees. A true loop corrects drift, and monocular drift in rotation is a few degrees over
+  /// a loop; a look-alike elsewhere faces elsewhere. Chosen on the training renders' candidate
+  /// tables (docs/SLAM.md, "False loops at the automatic factor"): true loops 0.4-2.0 degrees
+  /// (k00s2002, k06s2001, k07s2001, k07s2003, k07s2005), an approach match 10.7 m short 6.2;
+  /// look-alikes with 80 projected matches or more 1.0-126. 10 is five times the largest true
+  /// one. 0 turns the check off.
+  double max_correction_rotation_deg = 10.0;
   CovisibleVerificationSettings covisible;
   // Correction (CorrectLoop, SearchAndFuse, OptimizeEssentialGraph).
   float fuse_radius = 4.0f;          ///< matcher.Fuse(pKF, cvScw, mvpLoopMapPoints, 4, ...)
