@@ -36,9 +36,11 @@
 #             running it again, so results accumulate over several invocations; 0 (default):
 #             every run is redone
 #   DOCS      where SLAM_TABLES.md and the figures go                    (docs)
+#   HGI_SLAM  the hgi_slam binary (a copy keeps long runs apart from rebuilds)
+#                                                              (./build/src/hgi_slam)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-hgi=./build/src/hgi_slam
+hgi=${HGI_SLAM:-./build/src/hgi_slam}
 [ -x "$hgi" ] || bash scripts/build.sh
 data=${HGI_DATA:-../shared/data}
 renders=${RENDERS:-/tmp/hgi-renders}
