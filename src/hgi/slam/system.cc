@@ -17,9 +17,11 @@ namespace hgi::slam {
 
 System::System(const geometry::PinholeCamera& camera, const SlamSettings& slam_settings,
                SystemOptions options, std::unique_ptr<PlaceRecognizer> place,
-               std::unique_ptr<LoopCandidateSource> loop_source,
-               std::unique_ptr<HgiLoopThread> hgi)
-    : options_(options), place_(std::move(place)), map_(std::make_unique<Map>()), hgi_(std::move(hgi)) {
+               std::unique_ptr<LoopCandidateSource> loop_source, std::unique_ptr<HgiLoopThread> hgi)
+    : options_(options),
+      place_(std::move(place)),
+      map_(std::make_unique<Map>()),
+      hgi_(std::move(hgi)) {
   upsample_ = slam_settings.upsampleFor(camera);
   SlamSettings settings =
       upsample_ > 1 ? slam_settings.withSearchRadiiScaled(upsample_) : slam_settings;
@@ -31,12 +33,12 @@ System::System(const geometry::PinholeCamera& camera, const SlamSettings& slam_s
       [database](const std::shared_ptr<KeyFrame>& kf) { database->erase(kf); });
   mapping_ = std::make_unique<LocalMapping>(settings.mapping, settings.matcher,
                                             settings.bundle_adjustment, *map_, *place_);
-  tracking_ = std::make_unique<Tracking>(
-      upsample_ > 1 ? camera.scaled(upsample_) : camera, settings, *map_,
-      *place_, *mapping_);
+  tracking_ = std::make_unique<Tracking>(upsample_ > 1 ? camera.scaled(upsample_) : camera,
+                                         settings, *map_, *place_, *mapping_);
   if (hgi_) {
     if (!loop_source)
-      throw std::invalid_argument("System: an HGI thread needs the ORB loop source as its fallback");
+      throw std::invalid_argument(
+          "System: an HGI thread needs the ORB loop source as its fallback");
     auto source = std::make_unique<HgiLoopSource>(hgi_->results(), *map_, std::move(loop_source),
                                                   settings.hgi.source);
     hgi_source_ = source.get();
@@ -103,13 +105,9 @@ std::vector<TrajectoryPoint> System::frameTrajectory() const {
   for (const RelativePose& r : tracking_->relativePoses()) {
     if (!r.reference) continue;
     // A culled reference keyframe is reached through its spanning-tree parents.
-    geometry::SE3 T_rw_chain;
-    std::shared_ptr<KeyFrame> kf = r.reference;
-    while (kf->isBad() && kf->parent()) {
-      T_rw_chain = T_rw_chain * kf->poseRelativeToParent();
-      kf = kf->parent();
-    }
-    const geometry::SE3 T_cw = r.T_cr * T_rw_chain * kf->pose();
+    const auto T_rw = map_->keyFramePose(*r.reference);
+    if (!T_rw) continue;
+    const geometry::SE3 T_cw = r.T_cr * *T_rw;
     out.push_back({r.frame_id, r.timestamp, T_cw.inverse(), r.lost});
   }
   return out;

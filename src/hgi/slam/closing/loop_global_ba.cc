@@ -53,9 +53,9 @@ GlobalBAResult SolveGlobalBA(Map& map, int iterations, const std::atomic<bool>* 
         const auto it = pose_of.find(kf->id);
         if (it == pose_of.end() || kf->isBad()) continue;
         const cv::KeyPoint& kp = kf->keypoints[index];
-        observations.push_back(
-            {static_cast<std::uint32_t>(it->second), static_cast<std::uint32_t>(j), kp.pt.x,
-             kp.pt.y, kp.octave, kf->camera.get()});
+        observations.push_back({static_cast<std::uint32_t>(it->second),
+                                static_cast<std::uint32_t>(j), kp.pt.x, kp.pt.y, kp.octave,
+                                kf->camera.get()});
         ++added;
       }
       if (added == 0) continue;
@@ -83,8 +83,7 @@ GlobalBAResult SolveGlobalBA(Map& map, int iterations, const std::atomic<bool>* 
     costs.emplace_back(Eigen::Vector2d(o.u, o.v),
                        std::sqrt(cam.inv_level_sigma2[static_cast<std::size_t>(o.octave)]), cam.fx,
                        cam.fy, cam.cx, cam.cy);
-    problem.AddResidualBlock(&costs.back(), &huber, poses[o.pose].data,
-                             positions[o.point].data());
+    problem.AddResidualBlock(&costs.back(), &huber, poses[o.pose].data, positions[o.point].data());
     used[o.pose] = true;
   }
   // The copy is in the problem now; free it before the solve, the run's memory peak.

@@ -330,6 +330,8 @@ void KeyFrame::setBad(Map& map) {
     T_cp_ = T_cp;
     bad_ = true;
   }
+  map.recordCulled(
+      id, parent ? CulledKeyFrame{parent->id, T_cp} : CulledKeyFrame{std::nullopt, pose()});
   map.eraseKeyFrame(self);
 }
 

@@ -23,6 +23,38 @@ void Map::eraseKeyFrame(const std::shared_ptr<KeyFrame>& keyframe) {
   if (listener) listener(keyframe);
 }
 
+void Map::recordCulled(std::uint64_t id, const CulledKeyFrame& culled) {
+  std::lock_guard lock(mutex_);
+  culled_[id] = culled;
+}
+
+std::shared_ptr<KeyFrame> Map::keyFrame(std::uint64_t id) const {
+  std::lock_guard lock(mutex_);
+  const auto it = keyframes_.find(id);
+  return it == keyframes_.end() ? nullptr : it->second;
+}
+
+std::optional<geometry::SE3> Map::keyFramePose(std::uint64_t id) const {
+  geometry::SE3 T_chain;  // T_{culled, ancestor}, composed down the chain
+  std::shared_ptr<KeyFrame> kf;
+  {
+    std::lock_guard lock(mutex_);
+    for (;;) {
+      const auto it = keyframes_.find(id);
+      if (it != keyframes_.end()) {
+        kf = it->second;
+        break;
+      }
+      const auto c = culled_.find(id);
+      if (c == culled_.end()) return std::nullopt;
+      T_chain = T_chain * c->second.T_cp;
+      if (!c->second.parent_id) return T_chain;  // culled without a parent: its own pose
+      id = *c->second.parent_id;
+    }
+  }
+  return T_chain * kf->pose();
+}
+
 void Map::addMapPoint(const std::shared_ptr<MapPoint>& point) {
   std::lock_guard lock(mutex_);
   points_[point->id] = point;
@@ -77,6 +109,7 @@ void Map::clear() {
     std::lock_guard lock(mutex_);
     keyframes.swap(keyframes_);
     points.swap(points_);
+    culled_.clear();
     max_keyframe_id_ = 0;
   }
   for (auto& [id, kf] : keyframes) kf->releaseLinks();

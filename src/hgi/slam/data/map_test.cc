@@ -135,6 +135,31 @@ TEST(KeyFrame, CullingHandsChildrenToTheParentAndUnlinksPoints) {
   EXPECT_FALSE(m.kfs[0]->isBad());
 }
 
+TEST(Map, CulledKeyFrameIsFreedAndItsPoseStillFollowsItsParent) {
+  SmallMap m;
+  const geometry::SE3 T_1w = m.kfs[1]->pose();
+  const std::weak_ptr<KeyFrame> culled = m.kfs[1];
+  const std::uint64_t id = m.kfs[1]->id;
+  m.kfs[1]->setBad(m.map);
+  m.kfs[1].reset();
+  // Nothing in the map holds it any more: the keyframe and its features are freed.
+  EXPECT_TRUE(culled.expired());
+  EXPECT_EQ(m.map.keyFrame(id), nullptr);
+  // Its pose is still found, through the parent it was culled with ...
+  auto T = m.map.keyFramePose(id);
+  ASSERT_TRUE(T.has_value());
+  EXPECT_LT((T->translation() - T_1w.translation()).norm(), 1e-9);
+  // ... and follows that parent when a correction moves it.
+  const geometry::SE3 shift(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.5, 0, 0));
+  m.kfs[0]->setPose(m.kfs[0]->pose() * shift);
+  T = m.map.keyFramePose(id);
+  ASSERT_TRUE(T.has_value());
+  const geometry::SE3 expected = T_1w * shift;
+  EXPECT_LT((T->translation() - expected.translation()).norm(), 1e-9);
+  // A keyframe the map never had has no pose.
+  EXPECT_FALSE(m.map.keyFramePose(id + 100).has_value());
+}
+
 TEST(MapPoint, ReplaceMovesObservations) {
   SmallMap m;
   const auto a = m.kfs[0]->mapPoint(0);   // seen by 0 and 1

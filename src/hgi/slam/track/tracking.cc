@@ -127,9 +127,9 @@ void Tracking::initialize(Frame& frame, FrameRecord* record) {
   velocity_.reset();
   state_ = TrackingState::kOk;
   // The reference frame is tracked in hindsight: it is the first keyframe.
-  poses_.push_back(
-      {outcome.first->frame_id, outcome.first->timestamp, outcome.first, geometry::SE3(), false});
-  poses_.push_back({frame.id, frame.timestamp, outcome.second, geometry::SE3(), false});
+  poses_.push_back({outcome.first->frame_id, outcome.first->timestamp, outcome.first->id,
+                    geometry::SE3(), false});
+  poses_.push_back({frame.id, frame.timestamp, outcome.second->id, geometry::SE3(), false});
   record->state = TrackingState::kOk;
   record->method = "initialization";
   record->keyframe = true;
@@ -213,7 +213,7 @@ bool Tracking::trackInitialized(Frame& frame, FrameRecord* record) {
   if (!frame.reference_keyframe) frame.reference_keyframe = reference_keyframe_;
 
   if (ok && frame.reference_keyframe) {
-    poses_.push_back({frame.id, frame.timestamp, frame.reference_keyframe,
+    poses_.push_back({frame.id, frame.timestamp, frame.reference_keyframe->id,
                       *frame.T_cw * frame.reference_keyframe->inversePose(), false});
   } else if (!poses_.empty()) {
     RelativePose lost = poses_.back();
@@ -238,8 +238,9 @@ void Tracking::updateLastFramePose() {
   if (poses_.empty() || poses_.back().frame_id != last_frame_.id || !poses_.back().reference)
     return;
   const RelativePose& last = poses_.back();
-  if (last.reference->isBad()) return;
-  last_frame_.T_cw = last.T_cr * last.reference->pose();
+  const auto reference = map_.keyFrame(*last.reference);
+  if (!reference || reference->isBad()) return;
+  last_frame_.T_cw = last.T_cr * reference->pose();
 }
 
 bool Tracking::trackReferenceKeyFrame(Frame& frame, int* matches_out) {

@@ -57,7 +57,9 @@ struct FrameRecord {
 struct RelativePose {
   std::uint64_t frame_id = 0;
   double timestamp = 0;
-  std::shared_ptr<KeyFrame> reference;
+  /// The reference keyframe's id (Map::keyFramePose finds it, culled or not): an id rather than
+  /// the keyframe, so that culled keyframes are freed.
+  std::optional<std::uint64_t> reference;
   geometry::SE3 T_cr;
   bool lost = false;
 };
@@ -75,13 +77,17 @@ class Tracking {
   /// withdrawn in their trial included).
   int relocalizations() const { return relocalizations_; }
   /// Every candidate tried for every lost frame (relocalisations.csv).
-  const std::vector<RelocalizationAttempt>& relocalizationLog() const { return relocalization_log_; }
+  const std::vector<RelocalizationAttempt>& relocalizationLog() const {
+    return relocalization_log_;
+  }
   /// Frames tracked in the trial of a relocalisation that was then withdrawn: lost after all.
   const std::vector<std::uint64_t>& withdrawnFrames() const { return withdrawn_frames_; }
   int resets() const { return resets_; }
   /// Called on a map reset once local mapping has dropped its queue and before the map is
   /// cleared (System: loop closing drops its queue and state there, as ORB-SLAM2's Reset).
-  void setMapResetListener(std::function<void()> listener) { reset_listener_ = std::move(listener); }
+  void setMapResetListener(std::function<void()> listener) {
+    reset_listener_ = std::move(listener);
+  }
   const TimingStats& trackTiming() const { return track_timing_; }
   const TimingStats& orbTiming() const { return orb_timing_; }
   const feature::OrbExtractor& extractor() const { return extractor_; }
