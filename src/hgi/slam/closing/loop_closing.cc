@@ -13,6 +13,7 @@
 #include "hgi/slam/closing/correction_plausibility.h"
 #include "hgi/slam/closing/covisible_verification.h"
 #include "hgi/slam/closing/essential_graph.h"
+#include "hgi/slam/closing/keyframe_path.h"
 #include "hgi/slam/closing/loop_global_ba.h"
 #include "hgi/slam/closing/sim3_optimizer.h"
 #include "hgi/slam/closing/sim3_solver.h"
@@ -448,15 +449,8 @@ LoopVerification LoopClosing::verify(const std::shared_ptr<KeyFrame>& keyframe,
 }
 
 double LoopClosing::keyFramePath(std::uint64_t first, std::uint64_t last) const {
-  double path = 0;
-  std::optional<Eigen::Vector3d> previous;
-  for (const auto& kf : map_.keyFrames()) {
-    if (kf->id < first || kf->id > last || kf->isBad()) continue;
-    const Eigen::Vector3d c = kf->cameraCenter();
-    if (previous) path += (c - *previous).norm();
-    previous = c;
-  }
-  return path;
+  // Through the loops closed so far, not the whole trajectory by id (keyframe_path.h).
+  return ShortestKeyFramePath(map_.keyFrames(), first, last);
 }
 
 void LoopClosing::correct(const std::shared_ptr<KeyFrame>& keyframe, LoopVerification& loop) {

@@ -164,7 +164,8 @@ class LoopClosing {
   void take(const Queued& item);
   void process(const std::shared_ptr<KeyFrame>& keyframe);
   void correct(const std::shared_ptr<KeyFrame>& keyframe, LoopVerification& loop);
-  /// Path length through the keyframes with ids from `first` to `last`.
+  /// The shortest keyframe path from `first` to `last`, through the loop edges of the loops
+  /// closed so far (ShortestKeyFramePath): the path the drift has grown over.
   double keyFramePath(std::uint64_t first, std::uint64_t last) const;
   void startGlobalBA(std::uint64_t loop_id);
   void runGlobalBA(std::uint64_t loop_id);
