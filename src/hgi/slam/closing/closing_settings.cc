@@ -9,8 +9,8 @@ namespace hgi::slam {
 OrbLoopSourceSettings OrbLoopSourceSettings::FromSettings(const io::Settings& s) {
   OrbLoopSourceSettings o;
   o.consistency_threshold = s.getInt("LoopClosing.consistencyThreshold", o.consistency_threshold);
-  o.min_common_words_ratio = static_cast<float>(
-      s.getDouble("LoopClosing.minCommonWordsRatio", o.min_common_words_ratio));
+  o.min_common_words_ratio =
+      static_cast<float>(s.getDouble("LoopClosing.minCommonWordsRatio", o.min_common_words_ratio));
   o.record_queries = s.getBool("LoopClosing.recordQueries", o.record_queries);
   return o;
 }
@@ -19,8 +19,8 @@ LoopClosingSettings LoopClosingSettings::FromSettings(const io::Settings& s) {
   LoopClosingSettings o;
   o.orb = OrbLoopSourceSettings::FromSettings(s);
   o.min_bow_matches = s.getInt("LoopClosing.minBowMatches", o.min_bow_matches);
-  const int region = s.getInt("LoopClosing.bowCandidateCovisibles",
-                              static_cast<int>(o.bow_candidate_covisibles));
+  const int region =
+      s.getInt("LoopClosing.bowCandidateCovisibles", static_cast<int>(o.bow_candidate_covisibles));
   if (region < 0)
     throw InputError(s.path(), "LoopClosing.bowCandidateCovisibles must not be negative");
   o.bow_candidate_covisibles = static_cast<std::size_t>(region);
@@ -46,37 +46,56 @@ LoopClosingSettings LoopClosingSettings::FromSettings(const io::Settings& s) {
       s.getInt("LoopClosing.covisibleMinKeyFrames", o.covisible.min_keyframes);
   o.essential_min_weight = s.getInt("LoopClosing.essentialMinWeight", o.essential_min_weight);
   o.essential_iterations = s.getInt("LoopClosing.essentialIterations", o.essential_iterations);
-  const std::string library = s.getString(
-      "LoopClosing.essentialSolver",
-      o.essential_library == SparseLibrary::kSuiteSparse ? "suite_sparse" : "eigen");
+  const std::string library =
+      s.getString("LoopClosing.essentialSolver",
+                  o.essential_library == SparseLibrary::kSuiteSparse ? "suite_sparse" : "eigen");
   if (library == "suite_sparse")
     o.essential_library = SparseLibrary::kSuiteSparse;
   else if (library == "eigen")
     o.essential_library = SparseLibrary::kEigen;
   else
-    throw InputError(s.path(), "LoopClosing.essentialSolver must be suite_sparse or eigen, not '" + library + "'");
-  o.essential_trust_region = s.getDouble("LoopClosing.essentialTrustRegion", o.essential_trust_region);
+    throw InputError(s.path(), "LoopClosing.essentialSolver must be suite_sparse or eigen, not '" +
+                                   library + "'");
+  o.essential_trust_region =
+      s.getDouble("LoopClosing.essentialTrustRegion", o.essential_trust_region);
   if (!(o.essential_trust_region > 0))
     throw InputError(s.path(), "LoopClosing.essentialTrustRegion must be positive");
   o.essential_function_tolerance =
       s.getDouble("LoopClosing.essentialFunctionTolerance", o.essential_function_tolerance);
   if (!(o.essential_function_tolerance >= 0))
     throw InputError(s.path(), "LoopClosing.essentialFunctionTolerance must not be negative");
-  const std::string strategy = s.getString(
-      "LoopClosing.essentialStrategy", o.essential_strategy == TrustRegion::kDogleg ? "dogleg" : "lm");
+  const std::string strategy =
+      s.getString("LoopClosing.essentialStrategy",
+                  o.essential_strategy == TrustRegion::kDogleg ? "dogleg" : "lm");
   if (strategy == "lm")
     o.essential_strategy = TrustRegion::kLevenbergMarquardt;
   else if (strategy == "dogleg")
     o.essential_strategy = TrustRegion::kDogleg;
   else
-    throw InputError(s.path(), "LoopClosing.essentialStrategy must be lm or dogleg, not '" + strategy + "'");
-  o.essential_solve_threads = s.getInt("LoopClosing.essentialSolveThreads", o.essential_solve_threads);
-  o.essential_update_threads = s.getInt("LoopClosing.essentialUpdateThreads", o.essential_update_threads);
+    throw InputError(s.path(),
+                     "LoopClosing.essentialStrategy must be lm or dogleg, not '" + strategy + "'");
+  o.essential_solve_threads =
+      s.getInt("LoopClosing.essentialSolveThreads", o.essential_solve_threads);
+  o.essential_update_threads =
+      s.getInt("LoopClosing.essentialUpdateThreads", o.essential_update_threads);
   if (o.essential_solve_threads < 1 || o.essential_update_threads < 1)
-    throw InputError(s.path(), "LoopClosing.essentialSolveThreads and essentialUpdateThreads must be at least 1");
+    throw InputError(
+        s.path(),
+        "LoopClosing.essentialSolveThreads and essentialUpdateThreads must be at least 1");
   o.global_ba_iterations = s.getInt("LoopClosing.globalBAIterations", o.global_ba_iterations);
   o.global_ba = s.getBool("LoopClosing.globalBA", o.global_ba);
   return o;
+}
+
+PoseGraphSettings LoopClosingSettings::essentialSolver() const {
+  PoseGraphSettings pg;
+  pg.iterations = essential_iterations;
+  pg.library = essential_library;
+  pg.function_tolerance = essential_function_tolerance;
+  pg.initial_trust_region_radius = essential_trust_region;
+  pg.strategy = essential_strategy;
+  pg.threads = essential_solve_threads;
+  return pg;
 }
 
 }  // namespace hgi::slam

@@ -50,8 +50,8 @@ struct LoopClosingSettings {
   OrbLoopSourceSettings orb;
   Sim3RansacSettings ransac;
   // Verification (LoopClosing::ComputeSim3).
-  float bow_nn_ratio = 0.75f;        ///< ORBmatcher matcher(0.75, true)
-  int min_bow_matches = 20;          ///< candidates with fewer BoW matches are discarded
+  float bow_nn_ratio = 0.75f;  ///< ORBmatcher matcher(0.75, true)
+  int min_bow_matches = 20;    ///< candidates with fewer BoW matches are discarded
   /// The BoW matches are searched in the candidate and this many of its best covisible
   /// keyframes, each point once, the Sim(3) solved against the keyframe with the most (ORB-SLAM3
   /// DetectCommonRegionsFromBoW: nNumCovisibles = 10); min_bow_matches then counts the union.
@@ -62,8 +62,8 @@ struct LoopClosingSettings {
   /// The region's points projected with the RANSAC similarity: SearchByProjection(..., 8, 1.5)
   /// (ours within TH_LOW, where ORB-SLAM3 allows 1.5 TH_LOW, so no looser).
   float region_guided_radius = 8.0f;
-  int region_min_guided_matches = 50;  ///< nProjMatches = 50 before OptimizeSim3
-  float sim3_search_radius = 7.5f;   ///< SearchBySim3(..., 7.5)
+  int region_min_guided_matches = 50;    ///< nProjMatches = 50 before OptimizeSim3
+  float sim3_search_radius = 7.5f;       ///< SearchBySim3(..., 7.5)
   double sim3_optimization_chi2 = 10.0;  ///< OptimizeSim3(..., th2 = 10)
   int sim3_optimization_iterations = 5;  ///< first pass; 10 more when outliers were dropped
   int sim3_refine_iterations = 10;
@@ -91,10 +91,10 @@ struct LoopClosingSettings {
   double max_correction_rotation_deg = 10.0;
   CovisibleVerificationSettings covisible;
   // Correction (CorrectLoop, SearchAndFuse, OptimizeEssentialGraph).
-  float fuse_radius = 4.0f;          ///< matcher.Fuse(pKF, cvScw, mvpLoopMapPoints, 4, ...)
-  float fuse_nn_ratio = 0.8f;        ///< ORBmatcher matcher(0.8)
-  int essential_min_weight = 100;    ///< minFeat: covisibility edges of the essential graph
-  int essential_iterations = 20;     ///< optimizer.optimize(20)
+  float fuse_radius = 4.0f;        ///< matcher.Fuse(pKF, cvScw, mvpLoopMapPoints, 4, ...)
+  float fuse_nn_ratio = 0.8f;      ///< ORBmatcher matcher(0.8)
+  int essential_min_weight = 100;  ///< minFeat: covisibility edges of the essential graph
+  int essential_iterations = 20;   ///< optimizer.optimize(20)
   /// The essential graph's solver, measured on bench/pose_graph_bench's 2600-keyframe graph
   /// (32k edges, KITTI 00's last corrections; docs/SLAM.md "Essential graph at 2600 keyframes").
   /// LoopClosing.essentialSolver: suite_sparse (CHOLMOD, g2o's CholmodSolver in ORB-SLAM2) or
@@ -120,9 +120,11 @@ struct LoopClosingSettings {
   /// LoopClosing.essentialUpdateThreads: threads moving the map points after the graph. Local
   /// mapping is stopped during the correction (ORB-SLAM2's CorrectLoop), so its core is free.
   int essential_update_threads = 2;
-  int global_ba_iterations = 10;     ///< RunGlobalBundleAdjustment: GlobalBundleAdjustemnt(10)
-  bool global_ba = true;             ///< off only for experiments
-  std::size_t queue_capacity = 64;   ///< keyframes waiting for loop detection
+  /// The essential graph's solver settings, from the essential_* fields above.
+  PoseGraphSettings essentialSolver() const;
+  int global_ba_iterations = 10;    ///< RunGlobalBundleAdjustment: GlobalBundleAdjustemnt(10)
+  bool global_ba = true;            ///< off only for experiments
+  std::size_t queue_capacity = 64;  ///< keyframes waiting for loop detection
 
   static LoopClosingSettings FromSettings(const io::Settings& s);
 };

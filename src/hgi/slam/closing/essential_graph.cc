@@ -99,15 +99,8 @@ EssentialGraphStats OptimizeEssentialGraph(Map& map, const EssentialGraphInput& 
   stats.edges = graph.edges.size();
   stats.initial_cost = PoseGraphCost(graph);
   stats.graph_ms = timer.elapsedMs();
-  PoseGraphSettings pg;
-  pg.iterations = settings.iterations;
-  pg.library = settings.library;
-  pg.function_tolerance = settings.function_tolerance;
-  pg.strategy = settings.strategy;
-  pg.initial_trust_region_radius = settings.initial_trust_region_radius;
-  pg.threads = settings.solve_threads;
   PoseGraphReport report;
-  stats.final_cost = OptimizePoseGraph(graph, pg, &report);
+  stats.final_cost = OptimizePoseGraph(graph, settings.solver, &report);
   stats.iterations = report.iterations;
   stats.problem_ms = report.build_cpu_ms;
   stats.solve_ms = report.solve_cpu_ms;
@@ -121,7 +114,8 @@ EssentialGraphStats OptimizeEssentialGraph(Map& map, const EssentialGraphInput& 
   // A point of keyframe k moves by S_kw(new)^-1 S_kw(old): one similarity per keyframe.
   std::vector<geometry::Sim3> moves;
   moves.reserve(keyframes.size());
-  for (std::size_t k = 0; k < keyframes.size(); ++k) moves.push_back(graph.nodes[k].inverse() * initial[k]);
+  for (std::size_t k = 0; k < keyframes.size(); ++k)
+    moves.push_back(graph.nodes[k].inverse() * initial[k]);
   const auto points = map.mapPoints();
   const auto update = [&](std::size_t begin, std::size_t end) {
     for (std::size_t p = begin; p < end; ++p) {
@@ -158,7 +152,8 @@ EssentialGraphStats OptimizeEssentialGraph(Map& map, const EssentialGraphInput& 
   bow::ParallelFor(points.size(), settings.update_threads, kMinPointsPerThread, update);
   stats.update_ms = timer.elapsedMs();
   stats.update_wall_ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - update_start).count();
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - update_start)
+          .count();
   return stats;
 }
 

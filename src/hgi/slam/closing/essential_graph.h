@@ -32,14 +32,8 @@ struct EssentialGraphInput {
 
 struct EssentialGraphSettings {
   int min_weight = 100;  ///< covisibility edges of the essential graph (minFeat)
-  int iterations = 20;
-  /// The solver's choices, as PoseGraphSettings documents them; the loop closing's defaults
-  /// are in LoopClosingSettings.
-  SparseLibrary library = SparseLibrary::kEigen;
-  double function_tolerance = 1e-6;
-  double initial_trust_region_radius = 1e4;
-  TrustRegion strategy = TrustRegion::kLevenbergMarquardt;
-  int solve_threads = 1;
+  /// The solver's choices (the loop closing's defaults: LoopClosingSettings::essentialSolver).
+  PoseGraphSettings solver;
   /// Threads moving the map points afterwards (each point alone: the result is the same).
   int update_threads = 1;
 };

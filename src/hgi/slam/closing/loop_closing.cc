@@ -39,8 +39,7 @@ PinholeProjection ProjectionOf(const KeyFrame& kf) {
 // With `observed_elsewhere`, matched points kf2 does not observe are kept too.
 std::vector<Sim3Match> Correspondences(const KeyFrame& kf1, const KeyFrame& kf2,
                                        const PointMatches& matches, double chi2,
-                                       std::vector<std::size_t>* slots,
-                                       bool observed_elsewhere) {
+                                       std::vector<std::size_t>* slots, bool observed_elsewhere) {
   std::vector<Sim3Match> out;
   slots->clear();
   const std::shared_ptr<const KeyFrame> kf2_ptr = kf2.shared_from_this();
@@ -68,8 +67,7 @@ std::vector<Sim3Match> Correspondences(const KeyFrame& kf1, const KeyFrame& kf2,
       // pyramid would see it at): there the similarity is measured against the point itself.
       if (!observed_elsewhere || m.p2.z() <= 0) continue;
       m.uv2 = kf2.camera->project(m.p2);
-      l2 = static_cast<std::size_t>(
-          p2->predictLevel(static_cast<float>(m.p2.norm()), *kf2.camera));
+      l2 = static_cast<std::size_t>(p2->predictLevel(static_cast<float>(m.p2.norm()), *kf2.camera));
     }
     m.max_error1 = chi2 * kf1.camera->level_sigma2[l1];
     m.max_error2 = chi2 * kf2.camera->level_sigma2[l2];
@@ -127,7 +125,8 @@ void LoopClosing::stopThread() {
 }
 
 void LoopClosing::insertKeyFrame(const std::shared_ptr<KeyFrame>& keyframe) {
-  if (!queue_.tryPush({keyframe, generation_.load()})) spdlog::warn("loop closing queue full: keyframe {} skipped", keyframe->id);
+  if (!queue_.tryPush({keyframe, generation_.load()}))
+    spdlog::warn("loop closing queue full: keyframe {} skipped", keyframe->id);
 }
 
 void LoopClosing::run() {
@@ -186,8 +185,7 @@ void LoopClosing::process(const std::shared_ptr<KeyFrame>& keyframe) {
   ThreadCpuTimer detection_timer;
   // Too early in the map, or too soon after the last loop (ORB-SLAM2: 10 keyframes).
   const std::size_t gap = settings_.orb.min_keyframes;
-  if (map_.numKeyFrames() <= gap ||
-      (any_loop_ && keyframe->id < last_loop_keyframe_ + gap)) {
+  if (map_.numKeyFrames() <= gap || (any_loop_ && keyframe->id < last_loop_keyframe_ + gap)) {
     source_->skipped(keyframe);
     return;
   }
@@ -234,8 +232,9 @@ LoopVerification LoopClosing::verify(const std::shared_ptr<KeyFrame>& keyframe,
     c.keyframe->setNotErase();
     Trial t;
     t.kf = c.keyframe;
-    t.matches = SearchKeyFrames(*keyframe, *c.keyframe, place_.triangulationGroups(*keyframe, *c.keyframe),
-                                settings_.bow_nn_ratio, true, matcher_);
+    t.matches =
+        SearchKeyFrames(*keyframe, *c.keyframe, place_.triangulationGroups(*keyframe, *c.keyframe),
+                        settings_.bow_nn_ratio, true, matcher_);
     LoopCandidateRecord r;
     r.query_keyframe = keyframe->id;
     r.query_frame = keyframe->frame_id;
@@ -251,9 +250,9 @@ LoopVerification LoopClosing::verify(const std::shared_ptr<KeyFrame>& keyframe,
       // ORB-SLAM3's DetectCommonRegionsFromBoW: the candidate's best covisible keyframes are
       // matched too, each point once, and the keyframe with the most matches is the reference
       // of the Sim(3).
-      CommonRegion region = SearchCommonRegion(
-          *keyframe, c.keyframe, std::move(t.matches), settings_.bow_candidate_covisibles,
-          settings_.bow_nn_ratio, place_, matcher_);
+      CommonRegion region = SearchCommonRegion(*keyframe, c.keyframe, std::move(t.matches),
+                                               settings_.bow_candidate_covisibles,
+                                               settings_.bow_nn_ratio, place_, matcher_);
       t.kf = region.reference;
       t.matches = std::move(region.matches);
       r.bow_matches_covisibles = gate = region.count;
@@ -269,10 +268,11 @@ LoopVerification LoopClosing::verify(const std::shared_ptr<KeyFrame>& keyframe,
       }
     }
     r.reference_frame = t.kf->frame_id;
-    spdlog::debug("loop candidate for keyframe {} (frame {}): keyframe {} (frame {}), score {:.4f}, "
-                  "{} BoW matches, {} with its covisible keyframes",
-                  keyframe->id, keyframe->frame_id, c.keyframe->id, c.keyframe->frame_id, c.score,
-                  r.bow_matches, r.bow_matches_covisibles);
+    spdlog::debug(
+        "loop candidate for keyframe {} (frame {}): keyframe {} (frame {}), score {:.4f}, "
+        "{} BoW matches, {} with its covisible keyframes",
+        keyframe->id, keyframe->frame_id, c.keyframe->id, c.keyframe->frame_id, c.score,
+        r.bow_matches, r.bow_matches_covisibles);
     if (gate < settings_.min_bow_matches) {
       ++counts.few_bow_matches;
       r.outcome = "few_bow_matches";
@@ -341,12 +341,12 @@ LoopVerification LoopClosing::verify(const std::shared_ptr<KeyFrame>& keyframe,
         SearchBySim3(*keyframe, *t.kf, &matches, *S12, settings_.sim3_search_radius, matcher_);
       }
       std::vector<std::size_t> slots;
-      const auto corr = Correspondences(*keyframe, *t.kf, matches, settings_.ransac.chi2, &slots,
-                                        region_mode);
+      const auto corr =
+          Correspondences(*keyframe, *t.kf, matches, settings_.ransac.chi2, &slots, region_mode);
       geometry::Sim3 S = *S12;
       std::vector<bool> kept(corr.size(), true);
-      const int n = OptimizeSim3(corr, ProjectionOf(*keyframe), ProjectionOf(*t.kf), &S, &kept,
-                                 optimization);
+      const int n =
+          OptimizeSim3(corr, ProjectionOf(*keyframe), ProjectionOf(*t.kf), &S, &kept, optimization);
       if (n < settings_.min_sim3_inliers) {
         // This hypothesis failed; the candidate's RANSAC may still find another.
         ++counts.few_inliers;
@@ -424,15 +424,16 @@ LoopVerification LoopClosing::verify(const std::shared_ptr<KeyFrame>& keyframe,
   r.rotation_deg = correction.rotation_deg;
   r.covisible_matches = covisible.matches;
   r.covisible_verified = covisible.verified;
-  r.outcome = !enough_matches ? "few_projected"
+  r.outcome = !enough_matches                     ? "few_projected"
               : !correction.translation_plausible ? "implausible"
               : !correction.rotation_plausible    ? "implausible_rotation"
-              : !covisible.passed ? "not_in_covisibles"
-                                  : "accepted";
-  spdlog::debug("loop verified for keyframe {} with {}: {} projected matches, correction {:.2f} "
-                "over a path of {:.2f}, {} of {} covisible keyframes verify: {}",
-                keyframe->id, out.matched->id, total, out.record.correction_m, out.record.travel,
-                covisible.verified, covisible.matches.size(), r.outcome);
+              : !covisible.passed                 ? "not_in_covisibles"
+                                                  : "accepted";
+  spdlog::debug(
+      "loop verified for keyframe {} with {}: {} projected matches, correction {:.2f} "
+      "over a path of {:.2f}, {} of {} covisible keyframes verify: {}",
+      keyframe->id, out.matched->id, total, out.record.correction_m, out.record.travel,
+      covisible.verified, covisible.matches.size(), r.outcome);
   out.accepted = enough_matches && !implausible && covisible.passed;
   release(out.accepted ? out.matched : nullptr);
   if (!out.accepted) out.matched->setErase(map_);
@@ -479,8 +480,7 @@ void LoopClosing::correct(const std::shared_ptr<KeyFrame>& keyframe, LoopVerific
     const geometry::SE3 T_iw = kf->pose();
     graph.non_corrected[kf->id] = geometry::Sim3(T_iw);
     // The neighbour keeps its pose relative to the query keyframe.
-    graph.corrected[kf->id] =
-        kf == keyframe ? loop.S_cw : geometry::Sim3(T_iw * T_wc) * loop.S_cw;
+    graph.corrected[kf->id] = kf == keyframe ? loop.S_cw : geometry::Sim3(T_iw * T_wc) * loop.S_cw;
   }
   // Points and poses of the neighbourhood follow the correction.
   std::unordered_set<std::uint64_t> corrected_points;
@@ -539,12 +539,7 @@ void LoopClosing::correct(const std::shared_ptr<KeyFrame>& keyframe, LoopVerific
   ThreadCpuTimer graph_timer;
   EssentialGraphSettings eg;
   eg.min_weight = settings_.essential_min_weight;
-  eg.iterations = settings_.essential_iterations;
-  eg.library = settings_.essential_library;
-  eg.function_tolerance = settings_.essential_function_tolerance;
-  eg.initial_trust_region_radius = settings_.essential_trust_region;
-  eg.strategy = settings_.essential_strategy;
-  eg.solve_threads = settings_.essential_solve_threads;
+  eg.solver = settings_.essentialSolver();
   eg.update_threads = settings_.essential_update_threads;
   const auto graph_start = std::chrono::steady_clock::now();
   const EssentialGraphStats stats = OptimizeEssentialGraph(map_, graph, eg);
@@ -552,7 +547,8 @@ void LoopClosing::correct(const std::shared_ptr<KeyFrame>& keyframe, LoopVerific
   keyframe->addLoopEdge(loop.matched);
   const double graph_ms = graph_timer.elapsedMs();
   const double graph_wall_ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - graph_start).count();
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - graph_start)
+          .count();
   map_lock.unlock();
   pause.unlock();  // local mapping goes on; the global BA pauses it again to write its result
 
@@ -572,15 +568,15 @@ void LoopClosing::correct(const std::shared_ptr<KeyFrame>& keyframe, LoopVerific
   spdlog::info(
       "loop: keyframe {} (frame {}) with keyframe {} (frame {}): {} BoW matches, {} Sim(3) "
       "inliers, {} projected matches, scale {:.3f}, moved {:.2f} over a path of {:.1f}, {} fused; "
-      "correction {:.0f} ms, essential graph {:.0f} ms ({} nodes, {} edges, cost {:.3g} -> {:.3g} in {} "
+      "correction {:.0f} ms, essential graph {:.0f} ms ({} nodes, {} edges, cost {:.3g} -> {:.3g} "
+      "in {} "
       "iterations; graph {:.0f}, problem {:.0f}, solve {:.0f}, update {:.0f} ms; wall {:.0f} ms: "
       "solve {:.0f}, update {:.0f})",
       r.query_keyframe, r.query_frame, r.matched_keyframe, r.matched_frame, r.bow_matches,
-      r.sim3_inliers, r.projected_matches, r.scale, r.correction_m, r.travel, fused,
-      correction_ms, graph_ms, stats.nodes,
-      stats.edges, stats.initial_cost, stats.final_cost, stats.iterations, stats.graph_ms,
-      stats.problem_ms, stats.solve_ms, stats.update_ms, graph_wall_ms, stats.solve_wall_ms,
-      stats.update_wall_ms);
+      r.sim3_inliers, r.projected_matches, r.scale, r.correction_m, r.travel, fused, correction_ms,
+      graph_ms, stats.nodes, stats.edges, stats.initial_cost, stats.final_cost, stats.iterations,
+      stats.graph_ms, stats.problem_ms, stats.solve_ms, stats.update_ms, graph_wall_ms,
+      stats.solve_wall_ms, stats.update_wall_ms);
   {
     std::lock_guard lock(records_mutex_);
     loops_.push_back(r);
@@ -630,8 +626,10 @@ void LoopClosing::solveAndApplyGlobalBA(std::uint64_t loop_id) {
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   gba_timing_.add(ms);
   ++gba_finished_;
-  spdlog::info("global BA after the loop at keyframe {}: {} keyframes, {} points, {} observations, {:.0f} ms",
-               loop_id, result.keyframes, result.points.size(), result.observations, ms);
+  spdlog::info(
+      "global BA after the loop at keyframe {}: {} keyframes, {} points, {} observations, {:.0f} "
+      "ms",
+      loop_id, result.keyframes, result.points.size(), result.observations, ms);
 }
 
 }  // namespace hgi::slam

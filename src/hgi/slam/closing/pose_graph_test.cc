@@ -127,12 +127,7 @@ TEST(PoseGraph, LoopClosingDefaultsStopEarlyAtTheSameCorrection) {
   const double converged_cost = OptimizePoseGraph(converged, reference, &reference_report);
 
   const LoopClosingSettings loop;
-  PoseGraphSettings settings;
-  settings.iterations = loop.essential_iterations;
-  settings.library = loop.essential_library;
-  settings.function_tolerance = loop.essential_function_tolerance;
-  settings.initial_trust_region_radius = loop.essential_trust_region;
-  settings.strategy = loop.essential_strategy;
+  const PoseGraphSettings settings = loop.essentialSolver();
   PoseGraphReport report;
   const double fast_cost = OptimizePoseGraph(fast, settings, &report);
   std::printf("defaults: %d iterations, cost %.6g, RMSE %.4f m; converged: %d iterations, cost %.6g, RMSE %.4f m\n",
