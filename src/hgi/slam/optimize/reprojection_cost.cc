@@ -61,32 +61,50 @@ bool PoseManifold::MinusJacobian(const double* /*x*/, double* jacobian) const {
   return true;
 }
 
-bool ReprojectionCost::Evaluate(double const* const* parameters, double* residuals,
-                                double** jacobians) const {
-  const Eigen::Map<const Eigen::Vector3d> t(parameters[0]);
-  const Eigen::Map<const Eigen::Quaterniond> q(parameters[0] + 3);
-  const Eigen::Map<const Eigen::Vector3d> X(parameters[1]);
+void ReprojectionResidual(const double* pose, const double* X_w, const Eigen::Vector2d& observed,
+                          double sqrt_information, double fx, double fy, double cx, double cy,
+                          Eigen::Vector2d* residual, Eigen::Matrix<double, 2, 6>* J_pose,
+                          Eigen::Matrix<double, 2, 3>* J_point) {
+  const Eigen::Map<const Eigen::Vector3d> t(pose);
+  const Eigen::Map<const Eigen::Quaterniond> q(pose + 3);
+  const Eigen::Map<const Eigen::Vector3d> X(X_w);
   const Eigen::Matrix3d R = q.toRotationMatrix();
   const Eigen::Vector3d p = R * X + t;
   // Points behind the camera keep a finite residual; the depth test removes them afterwards.
   constexpr double kMinDepth = 1e-6;
   const double z = p.z() > kMinDepth ? p.z() : kMinDepth;
   const double iz = 1.0 / z, iz2 = iz * iz;
-  residuals[0] = sqrt_information_ * (observed_.x() - (fx_ * p.x() * iz + cx_));
-  residuals[1] = sqrt_information_ * (observed_.y() - (fy_ * p.y() * iz + cy_));
-  if (!jacobians) return true;
+  (*residual)[0] = sqrt_information * (observed.x() - (fx * p.x() * iz + cx));
+  (*residual)[1] = sqrt_information * (observed.y() - (fy * p.y() * iz + cy));
+  if (!J_pose && !J_point) return;
   Eigen::Matrix<double, 2, 3> de_dp;
-  de_dp << fx_ * iz, 0, -fx_ * p.x() * iz2, 0, fy_ * iz, -fy_ * p.y() * iz2;
-  de_dp *= -sqrt_information_;
-  if (jacobians[0]) {
+  de_dp << fx * iz, 0, -fx * p.x() * iz2, 0, fy * iz, -fy * p.y() * iz2;
+  de_dp *= -sqrt_information;
+  if (J_pose) {
+    J_pose->leftCols<3>() = de_dp;
+    J_pose->rightCols<3>() = -de_dp * geometry::Hat(p);
+  }
+  if (J_point) *J_point = de_dp * R;
+}
+
+bool ReprojectionCost::Evaluate(double const* const* parameters, double* residuals,
+                                double** jacobians) const {
+  Eigen::Vector2d r;
+  Eigen::Matrix<double, 2, 6> J_pose;
+  Eigen::Matrix<double, 2, 3> J_point;
+  const bool pose = jacobians && jacobians[0], point = jacobians && jacobians[1];
+  ReprojectionResidual(parameters[0], parameters[1], observed_, sqrt_information_, fx_, fy_, cx_,
+                       cy_, &r, pose ? &J_pose : nullptr, point ? &J_point : nullptr);
+  residuals[0] = r[0];
+  residuals[1] = r[1];
+  if (pose) {
     Eigen::Map<Eigen::Matrix<double, 2, 7, Eigen::RowMajor>> J(jacobians[0]);
-    J.leftCols<3>() = de_dp;
-    J.block<2, 3>(0, 3) = -de_dp * geometry::Hat(p);
+    J.leftCols<6>() = J_pose;
     J.col(6).setZero();
   }
-  if (jacobians[1]) {
+  if (point) {
     Eigen::Map<Eigen::Matrix<double, 2, 3, Eigen::RowMajor>> J(jacobians[1]);
-    J = de_dp * R;
+    J = J_point;
   }
   return true;
 }

@@ -31,6 +31,14 @@ class PoseManifold : public ceres::Manifold {
   bool MinusJacobian(const double* x, double* jacobian) const override;
 };
 
+/// sqrt(information) * (observed - project(T_cw * X)) at pose [t, q] and point X, with the
+/// Jacobians in the pose's tangent space (rho, phi) and in X when asked for (either may be
+/// null). Shared by the Ceres residual and the matrix-free global BA (schur_bundle_adjuster.h).
+void ReprojectionResidual(const double* pose, const double* X, const Eigen::Vector2d& observed,
+                          double sqrt_information, double fx, double fy, double cx, double cy,
+                          Eigen::Vector2d* residual, Eigen::Matrix<double, 2, 6>* J_pose,
+                          Eigen::Matrix<double, 2, 3>* J_point);
+
 /// sqrt(information) * (observed - project(T_cw * X)).
 class ReprojectionCost : public ceres::SizedCostFunction<2, 7, 3> {
  public:
