@@ -27,20 +27,21 @@ TEST(SlamSettings, AutomaticUpsampleBringsShortFocalLengthsToTheMinimum) {
 }
 
 TEST(SlamSettings, ExplicitUpsampleWinsOverTheAutomaticOne) {
-  const auto s = SlamSettings::FromSettings(
-      io::Settings::FromString("%YAML:1.0\nSystem.imageUpsample: 1\n"));
+  const auto s =
+      SlamSettings::FromSettings(io::Settings::FromString("%YAML:1.0\nSystem.imageUpsample: 1\n"));
   EXPECT_EQ(s.upsampleFor(CameraWithFocalLength(353.5)), 1.0);  // ORB-SLAM2's behaviour
-  EXPECT_NEAR(SlamSettings{}.upsampleFor(CameraWithFocalLength(353.5)), 1.499, 1e-3);  // the default: automatic
-  const auto t = SlamSettings::FromSettings(io::Settings::FromString(
-      "%YAML:1.0\nSystem.imageUpsample: 0\nSystem.minFocalLength: 707.0\n"
-      "System.maxImageUpsample: 3.0\n"));
+  EXPECT_NEAR(SlamSettings{}.upsampleFor(CameraWithFocalLength(353.5)), 1.499,
+              1e-3);  // the default: automatic
+  const auto t = SlamSettings::FromSettings(
+      io::Settings::FromString("%YAML:1.0\nSystem.imageUpsample: 0\nSystem.minFocalLength: 707.0\n"
+                               "System.maxImageUpsample: 3.0\n"));
   EXPECT_NEAR(t.upsampleFor(CameraWithFocalLength(235.7)), 3.0, 1e-3);
 }
 
 TEST(SlamSettings, InvalidUpsampleSettingsAreInputErrors) {
-  for (const char* yaml : {"%YAML:1.0\nSystem.imageUpsample: 0.5\n",
-                           "%YAML:1.0\nSystem.minFocalLength: 0\n",
-                           "%YAML:1.0\nSystem.maxImageUpsample: 0.9\n"})
+  for (const char* yaml :
+       {"%YAML:1.0\nSystem.imageUpsample: 0.5\n", "%YAML:1.0\nSystem.minFocalLength: 0\n",
+        "%YAML:1.0\nSystem.maxImageUpsample: 0.9\n"})
     EXPECT_THROW(SlamSettings::FromSettings(io::Settings::FromString(yaml)), InputError) << yaml;
 }
 
@@ -65,8 +66,8 @@ TEST(SlamSettings, LoopClosingBowRegionAndQueryRecordsAreSettings) {
   EXPECT_EQ(s.loop_closing.bow_candidate_covisibles, 10u);  // ORB-SLAM3's nNumCovisibles
   EXPECT_TRUE(s.loop_closing.orb.record_queries);
   EXPECT_FALSE(SlamSettings{}.loop_closing.orb.record_queries);
-  EXPECT_THROW(SlamSettings::FromSettings(io::Settings::FromString(
-                   "%YAML:1.0\nLoopClosing.bowCandidateCovisibles: -1\n")),
+  EXPECT_THROW(SlamSettings::FromSettings(
+                   io::Settings::FromString("%YAML:1.0\nLoopClosing.bowCandidateCovisibles: -1\n")),
                InputError);
 }
 
@@ -76,9 +77,16 @@ TEST(SlamSettings, LoopCorrectionRotationBoundIsASetting) {
   EXPECT_DOUBLE_EQ(s.loop_closing.max_correction_rotation_deg, 15.0);
   EXPECT_DOUBLE_EQ(SlamSettings{}.loop_closing.max_correction_rotation_deg, 10.0);
   EXPECT_DOUBLE_EQ(SlamSettings{}.loop_closing.max_correction_per_travel, 0.2);
-  EXPECT_THROW(SlamSettings::FromSettings(io::Settings::FromString(
-                   "%YAML:1.0\nLoopClosing.maxCorrectionRotation: -1\n")),
+  EXPECT_THROW(SlamSettings::FromSettings(
+                   io::Settings::FromString("%YAML:1.0\nLoopClosing.maxCorrectionRotation: -1\n")),
                InputError);
+}
+
+TEST(SlamSettings, LostMapResetBoundIsASetting) {
+  const auto s = SlamSettings::FromSettings(
+      io::Settings::FromString("%YAML:1.0\nTracking.resetMaxKeyFrames: 5\n"));
+  EXPECT_EQ(s.tracking.reset_max_keyframes, 5);
+  EXPECT_EQ(SlamSettings{}.tracking.reset_max_keyframes, 9);
 }
 
 }  // namespace

@@ -19,8 +19,8 @@
 #include "hgi/slam/place/descriptor_place_recognizer.h"
 #include "hgi/slam/system.h"
 #include "hgi/slam/testing/box_world.h"
-#include "hgi/slam/testing/small_loop.h"
 #include "hgi/slam/testing/frames_as_they_are.h"
+#include "hgi/slam/testing/small_loop.h"
 
 namespace hgi::slam {
 namespace {
@@ -85,11 +85,12 @@ std::vector<std::shared_ptr<KeyFrame>> KeyFrames(Map& map, int n) {
 TEST(LoopClosingReset, DropsTheQueuedKeyFramesOfTheOldMap) {
   Map map;
   DescriptorPlaceRecognizer place;
-  LocalMapping mapping(MappingSettings{}, MatcherSettings{}, BundleAdjustmentSettings{}, map, place);
+  LocalMapping mapping(MappingSettings{}, MatcherSettings{}, BundleAdjustmentSettings{}, map,
+                       place);
   auto log = std::make_shared<SourceLog>();
   log->gate_first = true;
-  LoopClosing closing(LoopClosingSettings{}, MatcherSettings{}, BundleAdjustmentSettings{}, map, place,
-                      mapping, std::make_unique<RecordingSource>(log));
+  LoopClosing closing(LoopClosingSettings{}, MatcherSettings{}, BundleAdjustmentSettings{}, map,
+                      place, mapping, std::make_unique<RecordingSource>(log));
   closing.startThread();
   auto kfs = KeyFrames(map, 5);
   // The thread holds keyframe 0 inside the source; 1-4 wait in the queue.
@@ -126,40 +127,64 @@ TEST(LoopClosingReset, DropsTheQueuedKeyFramesOfTheOldMap) {
   for (std::size_t k = 0; k < old.size(); ++k) EXPECT_TRUE(old[k].expired()) << "keyframe " << k;
 }
 
-TEST(LoopClosingReset, TrackingLostEarlyResetsLoopClosingToo) {
-  // Threaded system: the small rendered loop until the map has initialised, then blank frames
-  // until tracking, lost with a map of few keyframes, resets it.
+struct LostMap {
+  bool reset = false;
+  std::uint64_t reset_frame = 0;
+  std::size_t keyframes_when_lost = 0;
+  std::shared_ptr<SourceLog> log;
+};
+
+// Threaded system: the small rendered loop until the map has `keyframes` keyframes, then blank
+// frames until tracking, lost, resets the map (or 10 blank frames pass).
+LostMap LoseTheMapAt(std::size_t keyframes) {
   sim::SimSettings sim_settings;
   sim_settings.seed = 1;
   sim_settings.threads = 1;
-  const sim::Simulator sim(sim::MakeShapeTrajectory(testing::SmallLoop()), testing::HalfKitti(), sim_settings);
-  auto log = std::make_shared<SourceLog>();
+  const sim::Simulator sim(sim::MakeShapeTrajectory(testing::SmallLoop()), testing::HalfKitti(),
+                           sim_settings);
+  LostMap out;
+  out.log = std::make_shared<SourceLog>();
   System system(testing::HalfKitti(), testing::FramesAsTheyAre(), SystemOptions{false}, nullptr,
-                std::make_unique<RecordingSource>(log));
+                std::make_unique<RecordingSource>(out.log));
   auto context = sim.makeContext();
   const auto& truth = sim.groundTruth().poses;
   std::size_t i = 0;
-  for (; i < sim.frameCount() && system.map().numKeyFrames() < 3; ++i)
+  for (; i < sim.frameCount() && system.map().numKeyFrames() < keyframes; ++i)
     system.track(sim.render(i, context.get()), truth[i].timestamp);
-  ASSERT_GE(system.map().numKeyFrames(), 3u) << "the small loop did not initialise";
-  const cv::Mat blank = cv::Mat::zeros(testing::HalfKitti().height, testing::HalfKitti().width, CV_8U);
-  bool reset = false;
-  std::uint64_t reset_frame = 0;
-  for (int k = 0; k < 10 && !reset; ++k, ++i) {
+  out.keyframes_when_lost = system.map().numKeyFrames();
+  const cv::Mat blank =
+      cv::Mat::zeros(testing::HalfKitti().height, testing::HalfKitti().width, CV_8U);
+  for (int k = 0; k < 10 && !out.reset; ++k, ++i) {
     const FrameRecord r = system.track(blank, truth[i].timestamp);
-    reset = r.map_reset;
-    reset_frame = r.frame_id;
+    out.reset = r.map_reset;
+    out.reset_frame = r.frame_id;
   }
-  ASSERT_TRUE(reset) << "blank frames did not reset the map";
   EXPECT_EQ(system.loopClosing()->queued(), 0u);
   system.shutdown();
-  std::lock_guard lock(log->mutex);
-  EXPECT_EQ(log->resets, 1);
+  return out;
+}
+
+TEST(LoopClosingReset, TrackingLostEarlyResetsLoopClosingToo) {
+  const LostMap lost = LoseTheMapAt(3);
+  ASSERT_GE(lost.keyframes_when_lost, 3u) << "the small loop did not initialise";
+  ASSERT_TRUE(lost.reset) << "blank frames did not reset the map";
+  std::lock_guard lock(lost.log->mutex);
+  EXPECT_EQ(lost.log->resets, 1);
   // Every keyframe the source saw after the reset belongs to the new map.
-  for (std::size_t k = 0; k < log->seen.size(); ++k)
-    if (log->seen_epoch[k] > 0) {
-      EXPECT_GT(log->seen_frames[k], reset_frame);
+  for (std::size_t k = 0; k < lost.log->seen.size(); ++k)
+    if (lost.log->seen_epoch[k] > 0) {
+      EXPECT_GT(lost.log->seen_frames[k], lost.reset_frame);
     }
+}
+
+TEST(LoopClosingReset, AMapOfFewerThanTenKeyFramesLostIsResetAsORBSLAM3Does) {
+  // ORB-SLAM2 kept a lost map of 6 to 9 keyframes and waited for a relocalisation that a car
+  // driving on never gets; ORB-SLAM3 (Tracking.resetMaxKeyFrames 9) starts again.
+  EXPECT_EQ(TrackingSettings{}.reset_max_keyframes, 9);
+  const LostMap lost = LoseTheMapAt(7);
+  ASSERT_GE(lost.keyframes_when_lost, 7u) << "the small loop made too few keyframes";
+  ASSERT_LE(lost.keyframes_when_lost, 9u);
+  EXPECT_TRUE(lost.reset) << "a lost map of " << lost.keyframes_when_lost << " keyframes was kept";
 }
 
 }  // namespace

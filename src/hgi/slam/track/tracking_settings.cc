@@ -12,6 +12,7 @@ TrackingSettings TrackingSettings::FromSettings(const io::Settings& s) {
   o.motion_model_radius =
       static_cast<float>(s.getDouble("Tracking.motionModelRadius", o.motion_model_radius));
   o.local_radius = static_cast<float>(s.getDouble("Tracking.localRadius", o.local_radius));
+  o.reset_max_keyframes = s.getInt("Tracking.resetMaxKeyFrames", o.reset_max_keyframes);
   return o;
 }
 
@@ -22,8 +23,8 @@ RelocalizationSettings RelocalizationSettings::FromSettings(const io::Settings& 
       s.getDouble("Relocalization.pnpReprojectionError", o.pnp_reprojection_error);
   o.target_inliers = s.getInt("Relocalization.targetInliers", o.target_inliers);
   o.pnp_min_inliers = s.getInt("Relocalization.pnpMinInliers", o.pnp_min_inliers);
-  o.pnp_min_inlier_ratio = static_cast<float>(
-      s.getDouble("Relocalization.pnpMinInlierRatio", o.pnp_min_inlier_ratio));
+  o.pnp_min_inlier_ratio =
+      static_cast<float>(s.getDouble("Relocalization.pnpMinInlierRatio", o.pnp_min_inlier_ratio));
   o.trial_frames = s.getInt("Relocalization.trialFrames", o.trial_frames);
   return o;
 }

@@ -35,8 +35,11 @@ struct TrackingSettings {
   float keyframe_reference_ratio = 0.9f;  ///< thRefRatio for monocular
   int keyframe_min_inliers = 15;          ///< mnMatchesInliers > 15
   int keyframe_min_observations = 3;      ///< nMinObs (2 while the map has at most 2 keyframes)
-  /// Lost with no more keyframes than this: the map is reset (ORB-SLAM2: 5).
-  int reset_max_keyframes = 5;
+  /// Lost with no more keyframes than this: the map is reset and initialised again.
+  /// ORB-SLAM3's monocular rule (fewer than 10; ORB-SLAM2 reset at 5 or fewer): a young map
+  /// lost for good otherwise leaves the rest of the sequence untracked, as on the KITTI 08
+  /// render, lost at frame 40 with 7 keyframes.
+  int reset_max_keyframes = 9;
 
   static TrackingSettings FromSettings(const io::Settings& s);
 };
