@@ -45,40 +45,39 @@ LoopClosingSettings LoopClosingSettings::FromSettings(const io::Settings& s) {
   o.covisible.min_keyframes =
       s.getInt("LoopClosing.covisibleMinKeyFrames", o.covisible.min_keyframes);
   o.essential_min_weight = s.getInt("LoopClosing.essentialMinWeight", o.essential_min_weight);
-  o.essential_iterations = s.getInt("LoopClosing.essentialIterations", o.essential_iterations);
+  PoseGraphSettings& pg = o.essential_solver;
+  pg.iterations = s.getInt("LoopClosing.essentialIterations", pg.iterations);
   const std::string library =
       s.getString("LoopClosing.essentialSolver",
-                  o.essential_library == SparseLibrary::kSuiteSparse ? "suite_sparse" : "eigen");
+                  pg.library == SparseLibrary::kSuiteSparse ? "suite_sparse" : "eigen");
   if (library == "suite_sparse")
-    o.essential_library = SparseLibrary::kSuiteSparse;
+    pg.library = SparseLibrary::kSuiteSparse;
   else if (library == "eigen")
-    o.essential_library = SparseLibrary::kEigen;
+    pg.library = SparseLibrary::kEigen;
   else
     throw InputError(s.path(), "LoopClosing.essentialSolver must be suite_sparse or eigen, not '" +
                                    library + "'");
-  o.essential_trust_region =
-      s.getDouble("LoopClosing.essentialTrustRegion", o.essential_trust_region);
-  if (!(o.essential_trust_region > 0))
+  pg.initial_trust_region_radius =
+      s.getDouble("LoopClosing.essentialTrustRegion", pg.initial_trust_region_radius);
+  if (!(pg.initial_trust_region_radius > 0))
     throw InputError(s.path(), "LoopClosing.essentialTrustRegion must be positive");
-  o.essential_function_tolerance =
-      s.getDouble("LoopClosing.essentialFunctionTolerance", o.essential_function_tolerance);
-  if (!(o.essential_function_tolerance >= 0))
+  pg.function_tolerance =
+      s.getDouble("LoopClosing.essentialFunctionTolerance", pg.function_tolerance);
+  if (!(pg.function_tolerance >= 0))
     throw InputError(s.path(), "LoopClosing.essentialFunctionTolerance must not be negative");
-  const std::string strategy =
-      s.getString("LoopClosing.essentialStrategy",
-                  o.essential_strategy == TrustRegion::kDogleg ? "dogleg" : "lm");
+  const std::string strategy = s.getString("LoopClosing.essentialStrategy",
+                                           pg.strategy == TrustRegion::kDogleg ? "dogleg" : "lm");
   if (strategy == "lm")
-    o.essential_strategy = TrustRegion::kLevenbergMarquardt;
+    pg.strategy = TrustRegion::kLevenbergMarquardt;
   else if (strategy == "dogleg")
-    o.essential_strategy = TrustRegion::kDogleg;
+    pg.strategy = TrustRegion::kDogleg;
   else
     throw InputError(s.path(),
                      "LoopClosing.essentialStrategy must be lm or dogleg, not '" + strategy + "'");
-  o.essential_solve_threads =
-      s.getInt("LoopClosing.essentialSolveThreads", o.essential_solve_threads);
+  pg.threads = s.getInt("LoopClosing.essentialSolveThreads", pg.threads);
   o.essential_update_threads =
       s.getInt("LoopClosing.essentialUpdateThreads", o.essential_update_threads);
-  if (o.essential_solve_threads < 1 || o.essential_update_threads < 1)
+  if (pg.threads < 1 || o.essential_update_threads < 1)
     throw InputError(
         s.path(),
         "LoopClosing.essentialSolveThreads and essentialUpdateThreads must be at least 1");
@@ -87,14 +86,11 @@ LoopClosingSettings LoopClosingSettings::FromSettings(const io::Settings& s) {
   return o;
 }
 
-PoseGraphSettings LoopClosingSettings::essentialSolver() const {
-  PoseGraphSettings pg;
-  pg.iterations = essential_iterations;
-  pg.library = essential_library;
-  pg.function_tolerance = essential_function_tolerance;
-  pg.initial_trust_region_radius = essential_trust_region;
-  pg.strategy = essential_strategy;
-  pg.threads = essential_solve_threads;
+PoseGraphSettings LoopClosingSettings::EssentialSolverDefaults() {
+  PoseGraphSettings pg;  // Ceres' defaults but where the header says otherwise
+  pg.library = SparseLibrary::kSuiteSparse;
+  pg.initial_trust_region_radius = 1e8;
+  pg.function_tolerance = 1e-4;
   return pg;
 }
 

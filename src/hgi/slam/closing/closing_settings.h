@@ -94,34 +94,29 @@ struct LoopClosingSettings {
   float fuse_radius = 4.0f;        ///< matcher.Fuse(pKF, cvScw, mvpLoopMapPoints, 4, ...)
   float fuse_nn_ratio = 0.8f;      ///< ORBmatcher matcher(0.8)
   int essential_min_weight = 100;  ///< minFeat: covisibility edges of the essential graph
-  int essential_iterations = 20;   ///< optimizer.optimize(20)
-  /// The essential graph's solver, measured on bench/pose_graph_bench's 2600-keyframe graph
-  /// (32k edges, KITTI 00's last corrections; docs/SLAM.md "Essential graph at 2600 keyframes").
-  /// LoopClosing.essentialSolver: suite_sparse (CHOLMOD, g2o's CholmodSolver in ORB-SLAM2) or
-  /// eigen: 4.6 s against 6.8 s CPU at Ceres' defaults, the same steps.
-  SparseLibrary essential_library = SparseLibrary::kSuiteSparse;
-  /// LoopClosing.essentialTrustRegion: Levenberg-Marquardt's first trust region. The graph is
-  /// close to linear: a near Gauss-Newton start (1e8) ends in 4 iterations where Ceres' default
-  /// (1e4) takes 14, at the same cost (0.4631) and trajectory (5 mm of map units apart).
-  double essential_trust_region = 1e8;
-  /// LoopClosing.essentialFunctionTolerance: stop once an iteration lowers the cost by less
-  /// than this share of it. ORB-SLAM2 always runs 20; 1e-4 saves the last of Ceres' default
-  /// 1e-6's 5 iterations (1.16 s against 1.70 s CPU), the trajectory 5.3 mm of map units
-  /// from the 14-iteration one (1e-6: 4.1 mm).
-  double essential_function_tolerance = 1e-4;
-  /// LoopClosing.essentialStrategy: lm (ORB-SLAM2's g2o Levenberg) or dogleg (1.31 s, its
-  /// trajectory 0.12 map units from the converged one).
-  TrustRegion essential_strategy = TrustRegion::kLevenbergMarquardt;
-  /// LoopClosing.essentialSolveThreads: Ceres' threads. 1: a parallel cost sum may round
-  /// differently run to run, and sequential runs stay reproducible; the Jacobians are a fifth
-  /// of the solve, and 2 threads took more CPU (1.34 s) on the bench. CHOLMOD's OpenMP
-  /// threads are its own.
-  int essential_solve_threads = 1;
+  /// The essential graph's solver (the LoopClosing.essential* keys below), with the loop
+  /// closing's defaults (EssentialSolverDefaults), measured on bench/pose_graph_bench's
+  /// 2600-keyframe graph (32k edges, KITTI 00's last corrections; docs/SLAM.md "Essential graph
+  /// at 2600 keyframes"):
+  ///  - iterations (essentialIterations) 20: ORB-SLAM2's optimizer.optimize(20);
+  ///  - library (essentialSolver) suite_sparse: CHOLMOD, g2o's CholmodSolver in ORB-SLAM2, or
+  ///    eigen: 4.6 s against 6.8 s CPU at Ceres' defaults, the same steps;
+  ///  - initial_trust_region_radius (essentialTrustRegion) 1e8: the graph is close to linear,
+  ///    and a near Gauss-Newton start ends in 4 iterations where Ceres' default (1e4) takes 14,
+  ///    at the same cost (0.4631) and trajectory (5 mm of map units apart);
+  ///  - function_tolerance (essentialFunctionTolerance) 1e-4: ORB-SLAM2 always runs 20; 1e-4
+  ///    saves the last of Ceres' default 1e-6's 5 iterations (1.16 s against 1.70 s CPU), the
+  ///    trajectory 5.3 mm of map units from the 14-iteration one (1e-6: 4.1 mm);
+  ///  - strategy (essentialStrategy) lm: ORB-SLAM2's g2o Levenberg, or dogleg (1.31 s, its
+  ///    trajectory 0.12 map units from the converged one);
+  ///  - threads (essentialSolveThreads) 1: a parallel cost sum may round differently run to
+  ///    run, and sequential runs stay reproducible; the Jacobians are a fifth of the solve, and
+  ///    2 threads took more CPU (1.34 s) on the bench. CHOLMOD's OpenMP threads are its own.
+  PoseGraphSettings essential_solver = EssentialSolverDefaults();
+  static PoseGraphSettings EssentialSolverDefaults();
   /// LoopClosing.essentialUpdateThreads: threads moving the map points after the graph. Local
   /// mapping is stopped during the correction (ORB-SLAM2's CorrectLoop), so its core is free.
   int essential_update_threads = 2;
-  /// The essential graph's solver settings, from the essential_* fields above.
-  PoseGraphSettings essentialSolver() const;
   int global_ba_iterations = 10;    ///< RunGlobalBundleAdjustment: GlobalBundleAdjustemnt(10)
   bool global_ba = true;            ///< off only for experiments
   std::size_t queue_capacity = 64;  ///< keyframes waiting for loop detection

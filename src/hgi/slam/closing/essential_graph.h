@@ -32,7 +32,7 @@ struct EssentialGraphInput {
 
 struct EssentialGraphSettings {
   int min_weight = 100;  ///< covisibility edges of the essential graph (minFeat)
-  /// The solver's choices (the loop closing's defaults: LoopClosingSettings::essentialSolver).
+  /// The solver's choices (the loop closing's defaults: LoopClosingSettings::essential_solver).
   PoseGraphSettings solver;
   /// Threads moving the map points afterwards (each point alone: the result is the same).
   int update_threads = 1;

@@ -539,7 +539,7 @@ void LoopClosing::correct(const std::shared_ptr<KeyFrame>& keyframe, LoopVerific
   ThreadCpuTimer graph_timer;
   EssentialGraphSettings eg;
   eg.min_weight = settings_.essential_min_weight;
-  eg.solver = settings_.essentialSolver();
+  eg.solver = settings_.essential_solver;
   eg.update_threads = settings_.essential_update_threads;
   const auto graph_start = std::chrono::steady_clock::now();
   const EssentialGraphStats stats = OptimizeEssentialGraph(map_, graph, eg);

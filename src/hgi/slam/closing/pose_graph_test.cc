@@ -13,7 +13,8 @@ constexpr double kPi = 3.14159265358979323846;
 
 TEST(Sim3Log, MatchesItsParts) {
   // Pure scale and pure rotation have closed-form logarithms.
-  const auto scale = Sim3Log(geometry::Sim3(Eigen::Quaterniond::Identity(), Eigen::Vector3d::Zero(), 2.0));
+  const auto scale =
+      Sim3Log(geometry::Sim3(Eigen::Quaterniond::Identity(), Eigen::Vector3d::Zero(), 2.0));
   EXPECT_NEAR(scale[6], std::log(2.0), 1e-12);
   EXPECT_NEAR(scale.head<6>().norm(), 0, 1e-12);
   const Eigen::Vector3d axis = Eigen::Vector3d(1, 2, 3).normalized();
@@ -21,14 +22,16 @@ TEST(Sim3Log, MatchesItsParts) {
                                           Eigen::Vector3d::Zero(), 1.0));
   EXPECT_LT((rot.head<3>() - 0.4 * axis).norm(), 1e-12);
   // Pure translation: upsilon is the translation.
-  const auto tr = Sim3Log(geometry::Sim3(Eigen::Quaterniond::Identity(), Eigen::Vector3d(1, -2, 3), 1.0));
+  const auto tr =
+      Sim3Log(geometry::Sim3(Eigen::Quaterniond::Identity(), Eigen::Vector3d(1, -2, 3), 1.0));
   EXPECT_LT((tr.segment<3>(3) - Eigen::Vector3d(1, -2, 3)).norm(), 1e-12);
 }
 
 // World-to-camera similarity of a camera at `position` looking along the circle's tangent.
 geometry::Sim3 CameraOnCircle(double angle, double radius) {
   const Eigen::Vector3d c(radius * std::cos(angle), 0, radius * std::sin(angle));
-  const Eigen::Matrix3d R_wc = Eigen::AngleAxisd(-angle, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const Eigen::Matrix3d R_wc =
+      Eigen::AngleAxisd(-angle, Eigen::Vector3d::UnitY()).toRotationMatrix();
   const geometry::SE3 T_wc(R_wc, c);
   return geometry::Sim3(T_wc.inverse());
 }
@@ -36,7 +39,8 @@ geometry::Sim3 CameraOnCircle(double angle, double radius) {
 double PositionRmse(const PoseGraph& graph, const std::vector<geometry::Sim3>& truth) {
   double sum = 0;
   for (std::size_t i = 0; i < truth.size(); ++i)
-    sum += (graph.nodes[i].inverse().translation() - truth[i].inverse().translation()).squaredNorm();
+    sum +=
+        (graph.nodes[i].inverse().translation() - truth[i].inverse().translation()).squaredNorm();
   return std::sqrt(sum / static_cast<double>(truth.size()));
 }
 
@@ -91,7 +95,10 @@ TEST(PoseGraph, AnalyticAndAutoDiffJacobiansReachTheSameOptimum) {
   const double autodiff_cost = OptimizePoseGraph(autodiff, settings);
   EXPECT_NEAR(analytic_cost, autodiff_cost, 1e-9 * (1 + autodiff_cost));
   for (std::size_t k = 0; k < truth.size(); ++k)
-    EXPECT_LT((analytic.nodes[k].inverse().translation() - autodiff.nodes[k].inverse().translation()).norm(), 1e-6);
+    EXPECT_LT(
+        (analytic.nodes[k].inverse().translation() - autodiff.nodes[k].inverse().translation())
+            .norm(),
+        1e-6);
 }
 
 TEST(PoseGraph, ClosesASyntheticDriftingLoop) {
@@ -127,19 +134,22 @@ TEST(PoseGraph, LoopClosingDefaultsStopEarlyAtTheSameCorrection) {
   const double converged_cost = OptimizePoseGraph(converged, reference, &reference_report);
 
   const LoopClosingSettings loop;
-  const PoseGraphSettings settings = loop.essentialSolver();
+  const PoseGraphSettings settings = loop.essential_solver;
   PoseGraphReport report;
   const double fast_cost = OptimizePoseGraph(fast, settings, &report);
-  std::printf("defaults: %d iterations, cost %.6g, RMSE %.4f m; converged: %d iterations, cost %.6g, RMSE %.4f m\n",
-              report.iterations, fast_cost, PositionRmse(fast, truth), reference_report.iterations,
-              converged_cost, PositionRmse(converged, truth));
+  std::printf(
+      "defaults: %d iterations, cost %.6g, RMSE %.4f m; converged: %d iterations, cost %.6g, RMSE "
+      "%.4f m\n",
+      report.iterations, fast_cost, PositionRmse(fast, truth), reference_report.iterations,
+      converged_cost, PositionRmse(converged, truth));
   EXPECT_LT(report.iterations, reference_report.iterations);
   // Within 1% of the converged cost and 1 cm of its trajectory on a 50 m circle whose drift
   // was metres (ClosesASyntheticDriftingLoop).
   EXPECT_LT(fast_cost, 1.01 * converged_cost + 1e-9);
   double sum = 0;
   for (std::size_t k = 0; k < truth.size(); ++k)
-    sum += (fast.nodes[k].inverse().translation() - converged.nodes[k].inverse().translation()).squaredNorm();
+    sum += (fast.nodes[k].inverse().translation() - converged.nodes[k].inverse().translation())
+               .squaredNorm();
   EXPECT_LT(std::sqrt(sum / static_cast<double>(truth.size())), 0.01);
 }
 

@@ -188,12 +188,6 @@ class Solver {
   }
 
  private:
-  void Residual(const BAObservation& o, const std::vector<PoseBlock>& poses,
-                const std::vector<Vec3>& points, Eigen::Vector2d* r,
-                Eigen::Matrix<double, 2, 6>* J_pose, Eigen::Matrix<double, 2, 3>* J_point) const {
-    ObservationResidual(p_, o, poses, points, r, J_pose, J_point);
-  }
-
   // Which cameras share a point: per camera b, the cameras a <= b seen with it.
   void BuildCameraMatrix() {
     const auto& obs = p_.observations;
@@ -233,7 +227,7 @@ class Solver {
     g_p->setZero();
     for (std::size_t i = point_begin_[j]; i < point_begin_[j + 1]; ++i) {
       Linearisation& l = lin_[i - point_begin_[j]];
-      Residual(p_.observations[i], p_.poses, p_.points, &l.r, &l.J_pose, &l.J_point);
+      ObservationResidual(p_, p_.observations[i], p_.poses, p_.points, &l.r, &l.J_pose, &l.J_point);
       Huber(l.r.squaredNorm(), options_.huber_delta, &l.weight);
       H.noalias() += l.weight * l.J_point.transpose() * l.J_point;
       g_p->noalias() += l.weight * l.J_point.transpose() * l.r;
