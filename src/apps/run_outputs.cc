@@ -146,7 +146,7 @@ void WriteLoops(const std::string& path, const std::vector<slam::LoopRecord>& lo
   out << "query_keyframe,matched_keyframe,query_frame,matched_frame,query_timestamp,bow_matches,"
          "sim3_inliers,projected_matches,scale,correction_moved,keyframe_path,correction_ms,"
          "essential_graph_ms,essential_nodes,"
-         "essential_edges,source,ground_truth_distance_m\n";
+         "essential_edges,source,ground_truth_distance_m,detected_frame,confirmations\n";
   for (std::size_t i = 0; i < loops.size(); ++i) {
     const auto& l = loops[i];
     out << l.query_keyframe << ',' << l.matched_keyframe << ',' << l.query_frame << ','
@@ -155,8 +155,26 @@ void WriteLoops(const std::string& path, const std::vector<slam::LoopRecord>& lo
         << ',' << l.travel << ',' << l.correction_ms << ',' << l.essential_graph_ms << ','
         << l.essential_nodes << ',' << l.essential_edges << ',' << l.source << ',';
     if (distances[i]) out << *distances[i];
-    out << '\n';
+    out << ',' << l.detected_frame << ',' << l.confirmations << '\n';
   }
+}
+
+// Every try of a next keyframe to find a verified loop again (temporal confirmation), with the
+// true distance of the trying keyframe to the matched one where there is ground truth.
+void WriteLoopConfirmations(const std::string& path,
+                            const std::vector<slam::LoopConfirmationRecord>& records,
+                            io::FrameSource& source) {
+  std::ofstream out(path);
+  if (!out) throw InputError(path, "cannot write");
+  const GroundTruthDistance true_distance(source);
+  out << "keyframe,frame,detected_frame,matched_keyframe,matched_frame,projected,optimised,"
+         "reprojected,rotation_deg,correction_moved,keyframe_path,outcome,ground_truth_distance_"
+         "m\n";
+  for (const auto& r : records)
+    out << r.keyframe << ',' << r.frame << ',' << r.detected_frame << ',' << r.matched_keyframe
+        << ',' << r.matched_frame << ',' << r.projected << ',' << r.optimised << ','
+        << r.reprojected << ',' << r.rotation_deg << ',' << r.correction_m << ',' << r.travel << ','
+        << r.outcome << ',' << CsvField(true_distance(r.frame, r.matched_frame)) << '\n';
 }
 
 // Every candidate that reached verification, with its statistics and outcome; with per-frame
@@ -401,6 +419,7 @@ std::optional<AteReport> WriteRunOutputs(const std::string& dir, const slam::Sys
     timing["loop_global_ba_wall"] = ToJson(closing->globalBATiming().summary());
     WriteLoops(file("loops.csv"), loops, distances);
     WriteLoopCandidates(file("loop_candidates.csv"), closing->candidateRecords(), source);
+    WriteLoopConfirmations(file("loop_confirmations.csv"), closing->confirmationRecords(), source);
     const auto queries = closing->queryRecords();
     if (!queries.empty())
       WriteLoopQueries(file("loop_queries.csv"), queries, source);
@@ -410,6 +429,7 @@ std::optional<AteReport> WriteRunOutputs(const std::string& dir, const slam::Sys
     fs::remove(file("loop_queries.csv"), ec);
     fs::remove(file("loops.csv"), ec);  // an earlier run's loops must not pass for this run's
     fs::remove(file("loop_candidates.csv"), ec);
+    fs::remove(file("loop_confirmations.csv"), ec);
   }
   if (const slam::HgiLoopThread* hgi = system.hgiThread()) {
     const slam::HgiThreadReport r = hgi->report();
@@ -457,6 +477,8 @@ std::optional<AteReport> WriteRunOutputs(const std::string& dir, const slam::Sys
                   {"rejected_implausible_correction", c.implausible},
                   {"rejected_implausible_rotation", c.implausible_rotation},
                   {"rejected_not_in_covisibles", c.not_in_covisibles},
+                  {"verified_awaiting_confirmation", c.pending},
+                  {"rejected_unconfirmed", c.unconfirmed},
                   {"global_ba_finished", closing->globalBAsFinished()},
                   {"global_ba_interrupted", closing->globalBAsInterrupted()}};
     if (judged == static_cast<int>(loops.size())) {

@@ -145,7 +145,7 @@ void WriteRunReport(const std::string& dir, const RunSummary& summary,
 
   page.AddHeading("Files");
   for (const char* name : {"summary.json", "timing.json", "tracking.csv", "loops.csv", "loop_candidates.csv",
-                           "trajectory.txt", "keyframes.txt", "trajectory_kitti.txt",
+                           "loop_confirmations.csv", "trajectory.txt", "keyframes.txt", "trajectory_kitti.txt",
                            "ground_truth_kitti.txt", "trajectory_top_view.png"})
     if (fs::exists(fs::path(dir) / name)) page.AddLink(name, name);
   page.Write((fs::path(dir) / "report.html").string());

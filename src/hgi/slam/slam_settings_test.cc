@@ -82,6 +82,24 @@ TEST(SlamSettings, LoopCorrectionRotationBoundIsASetting) {
                InputError);
 }
 
+TEST(SlamSettings, TemporalLoopConfirmationIsASetting) {
+  const auto s = SlamSettings::FromSettings(io::Settings::FromString(
+      "%YAML:1.0\nLoopClosing.confirmKeyFrames: 2\nLoopClosing.confirmMinReprojected: 80\n"));
+  EXPECT_EQ(s.loop_closing.confirmation.keyframes, 2);
+  EXPECT_EQ(s.loop_closing.confirmation.min_reprojected, 80);
+  const LoopConfirmationSettings defaults = SlamSettings{}.loop_closing.confirmation;
+  EXPECT_EQ(defaults.min_projected, 30);     // ORB-SLAM3's nProjMatches
+  EXPECT_EQ(defaults.min_optimised, 50);     // nProjOptMatches
+  EXPECT_EQ(defaults.min_reprojected, 100);  // nProjMatchesRep
+  EXPECT_EQ(defaults.max_misses, 2);         // mnLoopNumNotFound >= 2
+  EXPECT_THROW(SlamSettings::FromSettings(
+                   io::Settings::FromString("%YAML:1.0\nLoopClosing.confirmKeyFrames: -1\n")),
+               InputError);
+  EXPECT_THROW(SlamSettings::FromSettings(
+                   io::Settings::FromString("%YAML:1.0\nLoopClosing.confirmMaxMisses: 0\n")),
+               InputError);
+}
+
 TEST(SlamSettings, LostMapResetBoundIsASetting) {
   const auto s = SlamSettings::FromSettings(
       io::Settings::FromString("%YAML:1.0\nTracking.resetMaxKeyFrames: 5\n"));

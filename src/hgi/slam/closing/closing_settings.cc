@@ -44,6 +44,16 @@ LoopClosingSettings LoopClosingSettings::FromSettings(const io::Settings& s) {
   o.covisible.min_matches = s.getInt("LoopClosing.covisibleMinMatches", o.covisible.min_matches);
   o.covisible.min_keyframes =
       s.getInt("LoopClosing.covisibleMinKeyFrames", o.covisible.min_keyframes);
+  LoopConfirmationSettings& c = o.confirmation;
+  c.keyframes = s.getInt("LoopClosing.confirmKeyFrames", c.keyframes);
+  c.max_misses = s.getInt("LoopClosing.confirmMaxMisses", c.max_misses);
+  c.min_projected = s.getInt("LoopClosing.confirmMinProjected", c.min_projected);
+  c.min_optimised = s.getInt("LoopClosing.confirmMinOptimised", c.min_optimised);
+  c.min_reprojected = s.getInt("LoopClosing.confirmMinReprojected", c.min_reprojected);
+  if (c.keyframes < 0)
+    throw InputError(s.path(), "LoopClosing.confirmKeyFrames must not be negative");
+  if (c.max_misses < 1)
+    throw InputError(s.path(), "LoopClosing.confirmMaxMisses must be at least 1");
   o.essential_min_weight = s.getInt("LoopClosing.essentialMinWeight", o.essential_min_weight);
   PoseGraphSettings& pg = o.essential_solver;
   pg.iterations = s.getInt("LoopClosing.essentialIterations", pg.iterations);

@@ -46,6 +46,26 @@ struct CovisibleVerificationSettings {
   float hamming_ratio = 1.5f;  ///< the same call: best distance <= TH_LOW * 1.5
 };
 
+/// ORB-SLAM3's temporal confirmation (LoopClosing::NewDetectCommonRegions with
+/// DetectAndReffineSim3FromLastKF): a verified loop is corrected only once the next keyframes
+/// find it again. ORB-SLAM3 skips it when 3 covisible keyframes verify; on the renders a
+/// look-alike street passes that check from 10 of 10 (docs/SLAM.md, "Temporal confirmation").
+struct LoopConfirmationSettings {
+  /// Next keyframes that must find the loop again before it is corrected (ORB-SLAM3 counts 3
+  /// coincidences, the covisible ones included). 0: corrected at once (ORB-SLAM2, ORB-SLAM3
+  /// when the covisible check passes).
+  int keyframes = 1;
+  /// The pending loop is dropped after this many next keyframes in a row that do not find it
+  /// (mnLoopNumNotFound >= 2).
+  int max_misses = 2;
+  int min_projected = 30;           ///< nProjMatches: matches with the carried similarity
+  int min_optimised = 50;           ///< nProjOptMatches: inliers of OptimizeSim3 on them
+  int min_reprojected = 100;        ///< nProjMatchesRep: matches with the optimised similarity
+  float radius = 3.0f;              ///< FindMatchesByProjection: SearchByProjection(..., 3, 1.5)
+  float hamming_ratio = 1.5f;       ///< the same call: best distance <= TH_LOW * 1.5
+  double optimization_chi2 = 10.0;  ///< OptimizeSim3(..., 10, ...)
+};
+
 struct LoopClosingSettings {
   OrbLoopSourceSettings orb;
   Sim3RansacSettings ransac;
@@ -90,6 +110,7 @@ struct LoopClosingSettings {
   /// one. 0 turns the check off.
   double max_correction_rotation_deg = 10.0;
   CovisibleVerificationSettings covisible;
+  LoopConfirmationSettings confirmation;
   // Correction (CorrectLoop, SearchAndFuse, OptimizeEssentialGraph).
   float fuse_radius = 4.0f;        ///< matcher.Fuse(pKF, cvScw, mvpLoopMapPoints, 4, ...)
   float fuse_nn_ratio = 0.8f;      ///< ORBmatcher matcher(0.8)

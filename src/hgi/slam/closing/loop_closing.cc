@@ -14,7 +14,9 @@
 #include "hgi/slam/closing/covisible_verification.h"
 #include "hgi/slam/closing/essential_graph.h"
 #include "hgi/slam/closing/keyframe_path.h"
+#include "hgi/slam/closing/loop_confirmation.h"
 #include "hgi/slam/closing/loop_global_ba.h"
+#include "hgi/slam/closing/sim3_correspondences.h"
 #include "hgi/slam/closing/sim3_optimizer.h"
 #include "hgi/slam/closing/sim3_solver.h"
 #include "hgi/slam/data/keyframe.h"
@@ -28,56 +30,6 @@
 namespace hgi::slam {
 
 namespace {
-
-PinholeProjection ProjectionOf(const KeyFrame& kf) {
-  return {kf.camera->fx, kf.camera->fy, kf.camera->cx, kf.camera->cy};
-}
-
-// The Sim(3) correspondences of the query's matches: its own point and the candidate's point
-// at each matched keypoint, in their cameras' frames. `slots` receives the query keypoint of
-// each correspondence.
-// With `observed_elsewhere`, matched points kf2 does not observe are kept too.
-std::vector<Sim3Match> Correspondences(const KeyFrame& kf1, const KeyFrame& kf2,
-                                       const PointMatches& matches, double chi2,
-                                       std::vector<std::size_t>* slots, bool observed_elsewhere) {
-  std::vector<Sim3Match> out;
-  slots->clear();
-  const std::shared_ptr<const KeyFrame> kf2_ptr = kf2.shared_from_this();
-  const geometry::SE3 T1w = kf1.pose(), T2w = kf2.pose();
-  const auto points1 = kf1.mapPoints();
-  for (std::size_t i = 0; i < matches.size(); ++i) {
-    const auto& p2 = matches[i];
-    const auto& p1 = points1[i];
-    if (!p1 || !p2 || p1->isBad() || p2->isBad()) continue;
-    const int j = p2->indexIn(std::const_pointer_cast<KeyFrame>(kf2_ptr));
-    const cv::KeyPoint& k1 = kf1.keypoints[i];
-    const auto l1 = static_cast<std::size_t>(k1.octave);
-    Sim3Match m;
-    m.p1 = T1w * p1->position();
-    m.p2 = T2w * p2->position();
-    m.uv1 = {k1.pt.x, k1.pt.y};
-    std::size_t l2 = 0;
-    if (j >= 0) {
-      const cv::KeyPoint& k2 = kf2.keypoints[static_cast<std::size_t>(j)];
-      l2 = static_cast<std::size_t>(k2.octave);
-      m.uv2 = {k2.pt.x, k2.pt.y};
-    } else {
-      // Matched in one of kf2's covisible keyframes (ORB-SLAM3's DetectCommonRegionsFromBoW):
-      // kf2 has no keypoint of it, so its side is the point's own projection (at the level the
-      // pyramid would see it at): there the similarity is measured against the point itself.
-      if (!observed_elsewhere || m.p2.z() <= 0) continue;
-      m.uv2 = kf2.camera->project(m.p2);
-      l2 = static_cast<std::size_t>(p2->predictLevel(static_cast<float>(m.p2.norm()), *kf2.camera));
-    }
-    m.max_error1 = chi2 * kf1.camera->level_sigma2[l1];
-    m.max_error2 = chi2 * kf2.camera->level_sigma2[l2];
-    m.information1 = kf1.camera->inv_level_sigma2[l1];
-    m.information2 = kf2.camera->inv_level_sigma2[l2];
-    out.push_back(m);
-    slots->push_back(i);
-  }
-  return out;
-}
 
 // The map points of a keyframe and its best covisible keyframes, each once.
 std::vector<std::shared_ptr<MapPoint>> RegionPoints(const std::shared_ptr<KeyFrame>& kf,
@@ -161,6 +113,7 @@ void LoopClosing::finishReset() {
   stopGlobalBA();
   gba_abort_ = false;
   source_->reset();
+  pending_.reset();  // its keyframes belong to the map being cleared
   any_loop_ = false;
   last_loop_keyframe_ = 0;
 }
@@ -168,6 +121,11 @@ void LoopClosing::finishReset() {
 std::vector<LoopCandidateRecord> LoopClosing::candidateRecords() const {
   std::lock_guard lock(records_mutex_);
   return candidate_records_;
+}
+
+std::vector<LoopConfirmationRecord> LoopClosing::confirmationRecords() const {
+  std::lock_guard lock(records_mutex_);
+  return confirmation_records_;
 }
 
 std::vector<LoopRecord> LoopClosing::loops() const {
@@ -190,6 +148,12 @@ void LoopClosing::process(const std::shared_ptr<KeyFrame>& keyframe) {
     return;
   }
   keyframe->setNotErase();
+  // A loop verified at an earlier keyframe is tried first; a keyframe that finds it again is
+  // not queried for another (ORB-SLAM3's NewDetectCommonRegions).
+  if (pending_ && confirm(keyframe)) {
+    detection_timing_.add(detection_timer.elapsedMs());
+    return;
+  }
   const auto candidates = source_->candidates(keyframe);
   detection_timing_.add(detection_timer.elapsedMs());
   {
@@ -209,7 +173,101 @@ void LoopClosing::process(const std::shared_ptr<KeyFrame>& keyframe) {
     keyframe->setErase(map_);
     return;
   }
+  accept(keyframe, loop);
+}
+
+void LoopClosing::accept(const std::shared_ptr<KeyFrame>& keyframe, LoopVerification& loop) {
+  loop.record.detected_frame = keyframe->frame_id;
+  if (settings_.confirmation.keyframes <= 0) {
+    correct(keyframe, loop);
+    return;
+  }
+  // A newer verified loop replaces one still waiting (ORB-SLAM3 does the same).
+  dropPending();
+  PendingLoop p;
+  p.last = keyframe;
+  p.S_lw = loop.S_cw;
+  p.loop = std::move(loop);
+  pending_ = std::move(p);
+  std::lock_guard lock(records_mutex_);
+  ++counts_.pending;
+}
+
+void LoopClosing::dropPending() {
+  if (!pending_) return;
+  pending_->last->setErase(map_);
+  pending_->loop.matched->setErase(map_);
+  pending_.reset();
+}
+
+bool LoopClosing::confirm(const std::shared_ptr<KeyFrame>& keyframe) {
+  PendingLoop& p = *pending_;
+  const auto& matched = p.loop.matched;
+  LoopConfirmationRecord r;
+  r.keyframe = keyframe->id;
+  r.frame = keyframe->frame_id;
+  r.detected_frame = p.loop.record.detected_frame;
+  r.matched_keyframe = matched->id;
+  r.matched_frame = matched->frame_id;
+  LoopConfirmation c;
+  CorrectionPlausibility correction;
+  if (!matched->isBad() && !p.last->isBad()) {
+    c = ConfirmLoop(*keyframe, *p.last, p.S_lw, *matched, p.loop.loop_points,
+                    settings_.confirmation, matcher_);
+    r.travel = keyFramePath(matched->id, keyframe->id);
+    correction = CheckCorrection(keyframe->pose(), ToSE3(c.S_cw), r.travel, settings_);
+    r.rotation_deg = correction.rotation_deg;
+    r.correction_m = correction.moved;
+  }
+  r.projected = c.projected;
+  r.optimised = c.optimised;
+  r.reprojected = c.reprojected;
+  const bool found = c.confirmed && correction.plausible();
+  const auto publish = [&](const char* outcome) {
+    r.outcome = outcome;
+    std::lock_guard lock(records_mutex_);
+    confirmation_records_.push_back(std::move(r));
+  };
+  if (!found) {
+    const bool drop = ++p.misses >= settings_.confirmation.max_misses || matched->isBad();
+    publish(drop ? "dropped" : c.confirmed ? "implausible" : "missed");
+    if (drop) {
+      dropPending();
+      std::lock_guard lock(records_mutex_);
+      ++counts_.unconfirmed;
+    }
+    return false;
+  }
+  p.misses = 0;
+  ++p.confirmations;
+  p.last->setErase(map_);
+  p.last = keyframe;
+  p.S_lw = c.S_cw;
+  if (p.confirmations < settings_.confirmation.keyframes) {
+    publish("confirmed");
+    source_->skipped(keyframe);
+    return true;
+  }
+  publish("corrected");
+  source_->skipped(keyframe);
+  LoopVerification loop = std::move(p.loop);
+  pending_.reset();
+  // Corrected with the verified similarity carried here, not with the one re-optimised on
+  // this keyframe's looser matches (docs/SLAM.md, "Temporal confirmation": on the tests' loop
+  // the re-optimised one ends at 0.21% ATE, the carried one at 0.08%).
+  loop.S_cw = c.S_cw;
+  // The points fused into this keyframe are found as verification finds them (ORB-SLAM2's
+  // SearchByProjection within 10 px at TH_LOW), not with the confirmation's looser Hamming
+  // bound: a wrong fusion joins two places for good.
+  loop.current_matches.assign(keyframe->keypoints.size(), nullptr);
+  loop.record.projected_matches =
+      SearchByProjectionSim3(*keyframe, loop.S_cw, loop.loop_points, &loop.current_matches,
+                             settings_.projection_radius, matcher_);
+  loop.record.travel = r.travel;
+  loop.record.correction_m = correction.moved;
+  loop.record.confirmations = settings_.confirmation.keyframes;
   correct(keyframe, loop);
+  return true;
 }
 
 LoopVerification LoopClosing::verify(const std::shared_ptr<KeyFrame>& keyframe,
@@ -282,8 +340,8 @@ LoopVerification LoopClosing::verify(const std::shared_ptr<KeyFrame>& keyframe,
     r.outcome = "not_tried";
     t.record = records.size();
     records.push_back(std::move(r));
-    const auto corr =
-        Correspondences(*keyframe, *t.kf, t.matches, settings_.ransac.chi2, &t.slots, region_mode);
+    const auto corr = Sim3Correspondences(*keyframe, *t.kf, t.matches, settings_.ransac.chi2,
+                                          &t.slots, region_mode);
     Sim3RansacSettings ransac = settings_.ransac;
     if (region_mode) ransac.min_inliers = settings_.region_ransac_min_inliers;
     t.ransac = std::make_unique<Sim3Ransac>(corr, ProjectionOf(*keyframe), ProjectionOf(*t.kf),
@@ -341,8 +399,8 @@ LoopVerification LoopClosing::verify(const std::shared_ptr<KeyFrame>& keyframe,
         SearchBySim3(*keyframe, *t.kf, &matches, *S12, settings_.sim3_search_radius, matcher_);
       }
       std::vector<std::size_t> slots;
-      const auto corr =
-          Correspondences(*keyframe, *t.kf, matches, settings_.ransac.chi2, &slots, region_mode);
+      const auto corr = Sim3Correspondences(*keyframe, *t.kf, matches, settings_.ransac.chi2,
+                                            &slots, region_mode);
       geometry::Sim3 S = *S12;
       std::vector<bool> kept(corr.size(), true);
       const int n =

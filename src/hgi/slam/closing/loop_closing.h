@@ -53,6 +53,23 @@ struct LoopRecord {
   /// essential graph, and the oldest frame among them.
   std::size_t corrected_keyframes = 0;
   std::uint64_t oldest_corrected_frame = 0;
+  /// The query frame whose verification found the loop; query_frame is the keyframe that
+  /// confirmed it last and was corrected (the same without temporal confirmation).
+  std::uint64_t detected_frame = 0;
+  int confirmations = 0;  ///< next keyframes that found the loop again
+};
+
+/// One try of a next keyframe to find a verified loop again (the run's loop_confirmations.csv).
+struct LoopConfirmationRecord {
+  std::uint64_t keyframe = 0, frame = 0;  ///< the keyframe trying
+  std::uint64_t detected_frame = 0;       ///< the query that verified the loop
+  std::uint64_t matched_keyframe = 0, matched_frame = 0;
+  int projected = 0, optimised = -1, reprojected = -1;
+  double rotation_deg = 0, correction_m = 0, travel = 0;
+  /// confirmed (the count grows), corrected (the last confirmation: the loop is closed here),
+  /// missed, implausible (found, but the correction fails the plausibility bounds) or dropped
+  /// (missed max_misses times in a row: the loop is forgotten).
+  std::string outcome;
 };
 
 /// One candidate that reached verification and what became of it (the run's
@@ -94,6 +111,8 @@ struct LoopVerificationCounts {
   int not_in_covisibles = 0;  ///< too few of the query's covisible keyframes see the loop
   int near_query = 0;  ///< the candidate's covisible region holds a neighbour of the query
   int few_guided = 0;  ///< RANSAC hypotheses with too few matches after the guided projection
+  /// Temporal confirmation: verified loops waiting, and those forgotten unconfirmed.
+  int pending = 0, unconfirmed = 0;
 };
 
 /// What verifying one keyframe's candidates found.
@@ -141,6 +160,7 @@ class LoopClosing {
   std::string sourceName() const { return source_->name(); }
   std::vector<LoopRecord> loops() const;
   std::vector<LoopCandidateRecord> candidateRecords() const;
+  std::vector<LoopConfirmationRecord> confirmationRecords() const;
   /// The candidate source's per-query records (LoopClosing.recordQueries; empty otherwise).
   std::vector<LoopQueryRecord> queryRecords() const { return source_->queryRecords(); }
   LoopVerificationCounts counts() const;
@@ -159,11 +179,25 @@ class LoopClosing {
     std::uint64_t generation = 0;
   };
 
+  /// A verified loop waiting for the next keyframes to find it again.
+  struct PendingLoop {
+    std::shared_ptr<KeyFrame> last;  ///< the keyframe that verified or last confirmed it
+    geometry::Sim3 S_lw;             ///< its corrected pose
+    LoopVerification loop;           ///< as verified (matched keyframe, loop points, record)
+    int confirmations = 0, misses = 0;
+  };
+
   void run();
   /// Processes `item` unless a reset came after it was queued.
   void take(const Queued& item);
   void process(const std::shared_ptr<KeyFrame>& keyframe);
   void correct(const std::shared_ptr<KeyFrame>& keyframe, LoopVerification& loop);
+  /// Waits for confirmation, or corrects at once when none is asked for.
+  void accept(const std::shared_ptr<KeyFrame>& keyframe, LoopVerification& loop);
+  /// Tries the pending loop from `keyframe`; true when the keyframe confirmed it (and, with
+  /// enough confirmations, the loop was corrected there).
+  bool confirm(const std::shared_ptr<KeyFrame>& keyframe);
+  void dropPending();
   /// The shortest keyframe path from `first` to `last`, through the loop edges of the loops
   /// closed so far (ShortestKeyFramePath): the path the drift has grown over.
   double keyFramePath(std::uint64_t first, std::uint64_t last) const;
@@ -185,6 +219,7 @@ class LoopClosing {
   std::atomic<std::uint64_t> generation_{0};  ///< resets requested so far
   /// Held while one keyframe is processed (and by finishReset), so a reset never overlaps one.
   std::mutex work_mutex_;
+  std::optional<PendingLoop> pending_;
   std::uint64_t last_loop_keyframe_ = 0;
   bool any_loop_ = false;
 
@@ -195,6 +230,7 @@ class LoopClosing {
   mutable std::mutex records_mutex_;
   std::vector<LoopRecord> loops_;
   std::vector<LoopCandidateRecord> candidate_records_;
+  std::vector<LoopConfirmationRecord> confirmation_records_;
   LoopVerificationCounts counts_;
   TimingStats detection_timing_, verification_timing_, correction_timing_, essential_timing_,
       gba_timing_;

@@ -1,7 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <set>
 
 #include "hgi/bow/training.h"
 #include "hgi/eval/alignment.h"
@@ -9,14 +11,17 @@
 #include "hgi/sim/shapes.h"
 #include "hgi/sim/simulator.h"
 #include "hgi/sim/source.h"
+#include "hgi/slam/closing/common_region.h"
 #include "hgi/slam/closing/loop_closing.h"
+#include "hgi/slam/closing/loop_confirmation.h"
 #include "hgi/slam/closing/orb_loop_source.h"
 #include "hgi/slam/data/keyframe.h"
 #include "hgi/slam/data/map.h"
+#include "hgi/slam/data/map_point.h"
 #include "hgi/slam/place/bow_place_recognizer.h"
 #include "hgi/slam/system.h"
-#include "hgi/slam/testing/small_loop.h"
 #include "hgi/slam/testing/frames_as_they_are.h"
+#include "hgi/slam/testing/small_loop.h"
 
 namespace hgi::slam {
 namespace {
@@ -141,7 +146,21 @@ TEST(LoopClosing, ClosesARenderedLoopEndToEnd) {
                 c.covisible_matches.size());
     EXPECT_GE(c.covisible_verified, covisible.min_keyframes);
   }
-  EXPECT_EQ(accepted, static_cast<int>(loops.size()));
+  // Each loop was verified at one keyframe and found again from the next before it was
+  // corrected (temporal confirmation); a verified loop may also go unconfirmed.
+  EXPECT_GE(accepted, static_cast<int>(loops.size()));
+  const int confirm = LoopClosingSettings{}.confirmation.keyframes;
+  const auto confirmations = r.system->loopClosing()->confirmationRecords();
+  for (const auto& l : loops) {
+    EXPECT_EQ(l.confirmations, confirm);
+    EXPECT_LT(l.detected_frame, l.query_frame);
+    const auto corrected = std::find_if(
+        confirmations.begin(), confirmations.end(),
+        [&](const auto& c) { return c.frame == l.query_frame && c.outcome == "corrected"; });
+    ASSERT_NE(corrected, confirmations.end());
+    EXPECT_EQ(corrected->detected_frame, l.detected_frame);
+    EXPECT_GE(corrected->reprojected, LoopClosingSettings{}.confirmation.min_reprojected);
+  }
   EXPECT_GE(r.system->loopClosing()->globalBAsFinished(), 1);
   // Without loop closing this run ends at 0.3% (measured: 0.32% over 320 frames).
   EXPECT_LT(r.ate, 0.002 * r.length);
@@ -215,6 +234,72 @@ void CheckBowRegionVerification(LoopRun& r) {
   EXPECT_GE(records[1].bow_matches_covisibles, records[1].bow_matches);
 }
 
+// ORB-SLAM3's temporal confirmation on the closed run's map: the keyframe after the loop's
+// query finds the loop's points again through its pose relative to the query; placed at a
+// keyframe of another place (the most similar one more than 30 m away, a look-alike), the
+// keyframe after a first-lap query does not find that place's points.
+void CheckTemporalConfirmation(LoopRun& r) {
+  const auto loops = r.system->loopClosing()->loops();
+  ASSERT_GE(loops.size(), 1u);
+  std::vector<std::shared_ptr<KeyFrame>> keyframes;
+  for (const auto& kf : r.system->map().keyFrames())
+    if (!kf->isBad()) keyframes.push_back(kf);
+  const auto at = [&](std::uint64_t id) {
+    const auto it = std::find_if(keyframes.begin(), keyframes.end(),
+                                 [&](const auto& kf) { return kf->id == id; });
+    return it == keyframes.end() ? nullptr : *it;
+  };
+  const auto loop_points = [](const std::shared_ptr<KeyFrame>& kf) {
+    std::vector<std::shared_ptr<MapPoint>> points;
+    std::set<std::uint64_t> seen;
+    auto region = kf->covisibles();
+    region.push_back(kf);
+    for (const auto& k : region)
+      for (const auto& p : k->mapPoints())
+        if (p && !p->isBad() && seen.insert(p->id).second) points.push_back(p);
+    return points;
+  };
+  const LoopConfirmationSettings settings;
+  const auto query = at(loops.front().query_keyframe);
+  const auto matched = at(loops.front().matched_keyframe);
+  ASSERT_TRUE(query && matched);
+  // The query's neighbour in time, after the correction still placed relative to it.
+  std::shared_ptr<KeyFrame> next;
+  for (const auto& kf : keyframes)
+    if (kf->id < query->id && (!next || kf->id > next->id)) next = kf;
+  ASSERT_TRUE(next);
+  const LoopConfirmation same = ConfirmLoop(*next, *query, geometry::Sim3(query->pose()), *matched,
+                                            loop_points(matched), settings, MatcherSettings{});
+  std::printf(
+      "the loop from the keyframe before its query: %d projected, %d optimised, %d "
+      "reprojected\n",
+      same.projected, same.optimised, same.reprojected);
+  EXPECT_TRUE(same.confirmed);
+  EXPECT_GE(same.reprojected, settings.min_reprojected);
+  EXPECT_EQ(CountMatches(same.matches), same.reprojected);
+
+  const auto first_lap = keyframes[keyframes.size() / 3];
+  const auto after = keyframes[keyframes.size() / 3 + 1];
+  std::shared_ptr<KeyFrame> look_alike;
+  double best_score = -1;
+  auto place = std::make_unique<BowPlaceRecognizer>(TestVocabulary(), TestBowSettings());
+  for (const auto& kf : keyframes) place->add(kf);
+  for (const auto& kf : keyframes) {
+    const double d = (TruePosition(r, *kf) - TruePosition(r, *first_lap)).norm();
+    const double s = place->score(*first_lap, *kf);
+    if (d > 30.0 && s > best_score) best_score = s, look_alike = kf;
+  }
+  ASSERT_TRUE(look_alike);
+  // As if the first-lap query had been verified against the look-alike where it stands.
+  const LoopConfirmation other =
+      ConfirmLoop(*after, *first_lap, geometry::Sim3(look_alike->pose()), *look_alike,
+                  loop_points(look_alike), settings, MatcherSettings{});
+  std::printf("a look-alike from the next keyframe: %d projected, %d optimised, %d reprojected\n",
+              other.projected, other.optimised, other.reprojected);
+  EXPECT_FALSE(other.confirmed);
+  EXPECT_LT(other.projected, settings.min_projected);
+}
+
 TEST(LoopClosing, VerificationRejectsACandidateFromAnotherPlace) {
   LoopRun& r = ClosedLoopRun();
   std::vector<std::shared_ptr<KeyFrame>> keyframes;
@@ -247,8 +332,10 @@ TEST(LoopClosing, VerificationRejectsACandidateFromAnotherPlace) {
               v.accepted ? "accepted" : "rejected", c.few_bow_matches, c.ransac_failed,
               c.few_inliers, c.few_projected);
   EXPECT_FALSE(v.accepted);
-  // The same run's map serves the region's checks (one rendered run per test process).
+  // The same run's map serves the region's and the confirmation's checks (one rendered run
+  // per test process).
   CheckBowRegionVerification(r);
+  CheckTemporalConfirmation(r);
 }
 
 }  // namespace

@@ -1,0 +1,62 @@
+#include "hgi/slam/closing/loop_confirmation.h"
+
+#include <cmath>
+
+#include "hgi/slam/closing/common_region.h"
+#include "hgi/slam/closing/sim3_correspondences.h"
+#include "hgi/slam/closing/sim3_optimizer.h"
+#include "hgi/slam/data/keyframe.h"
+
+namespace hgi::slam {
+
+namespace {
+
+// ORB-SLAM3's FindMatchesByProjection: fresh matches of the loop's points in `keyframe`.
+PointMatches Project(const KeyFrame& keyframe, const geometry::Sim3& S_cw,
+                     const std::vector<std::shared_ptr<MapPoint>>& loop_points,
+                     const LoopConfirmationSettings& settings, const MatcherSettings& loose) {
+  PointMatches matches(keyframe.keypoints.size());
+  SearchByProjectionSim3(keyframe, S_cw, loop_points, &matches, settings.radius, loose);
+  return matches;
+}
+
+}  // namespace
+
+LoopConfirmation ConfirmLoop(const KeyFrame& next, const KeyFrame& last, const geometry::Sim3& S_lw,
+                             const KeyFrame& matched,
+                             const std::vector<std::shared_ptr<MapPoint>>& loop_points,
+                             const LoopConfirmationSettings& settings,
+                             const MatcherSettings& matcher) {
+  LoopConfirmation out;
+  MatcherSettings loose = matcher;
+  loose.th_low = static_cast<int>(std::lround(matcher.th_low * settings.hamming_ratio));
+  // The next keyframe keeps its pose relative to the last one (gScw = gScl * mg2oLoopSlw).
+  out.S_cw = geometry::Sim3(next.pose() * last.inversePose()) * S_lw;
+  PointMatches matches = Project(next, out.S_cw, loop_points, settings, loose);
+  out.projected = CountMatches(matches);
+  if (out.projected < settings.min_projected) return out;
+
+  // OptimizeSim3 between the next keyframe and the matched one on those matches (the points
+  // matched in the matched keyframe's neighbours count too: bAllPoints).
+  const geometry::Sim3 S_mw(matched.pose());
+  geometry::Sim3 S_nm = out.S_cw * S_mw.inverse();
+  std::vector<std::size_t> slots;
+  const auto corr =
+      Sim3Correspondences(next, matched, matches, settings.optimization_chi2, &slots, true);
+  std::vector<bool> kept(corr.size(), true);
+  Sim3OptimizationSettings optimization;
+  optimization.chi2 = settings.optimization_chi2;
+  out.optimised =
+      OptimizeSim3(corr, ProjectionOf(next), ProjectionOf(matched), &S_nm, &kept, optimization);
+  if (out.optimised < settings.min_optimised) return out;
+
+  out.S_cw_optimised = S_nm * S_mw;
+  matches = Project(next, out.S_cw_optimised, loop_points, settings, loose);
+  out.reprojected = CountMatches(matches);
+  if (out.reprojected < settings.min_reprojected) return out;
+  out.confirmed = true;
+  out.matches = std::move(matches);
+  return out;
+}
+
+}  // namespace hgi::slam
