@@ -88,6 +88,7 @@ TEST(SlamSettings, TemporalLoopConfirmationIsASetting) {
   EXPECT_EQ(s.loop_closing.confirmation.keyframes, 2);
   EXPECT_EQ(s.loop_closing.confirmation.min_reprojected, 80);
   const LoopConfirmationSettings defaults = SlamSettings{}.loop_closing.confirmation;
+  EXPECT_EQ(defaults.keyframes, 0);          // off: corrected where verified
   EXPECT_EQ(defaults.min_projected, 30);     // ORB-SLAM3's nProjMatches
   EXPECT_EQ(defaults.min_optimised, 50);     // nProjOptMatches
   EXPECT_EQ(defaults.min_reprojected, 100);  // nProjMatchesRep

@@ -48,13 +48,15 @@ struct CovisibleVerificationSettings {
 
 /// ORB-SLAM3's temporal confirmation (LoopClosing::NewDetectCommonRegions with
 /// DetectAndReffineSim3FromLastKF): a verified loop is corrected only once the next keyframes
-/// find it again. ORB-SLAM3 skips it when 3 covisible keyframes verify; on the renders a
-/// look-alike street passes that check from 10 of 10 (docs/SLAM.md, "Temporal confirmation").
+/// find it again. ORB-SLAM3 skips it when 3 covisible keyframes verify, which the renders'
+/// look-alike streets pass from 10 of 10, so here it can be asked for always.
 struct LoopConfirmationSettings {
-  /// Next keyframes that must find the loop again before it is corrected (ORB-SLAM3 counts 3
-  /// coincidences, the covisible ones included). 0: corrected at once (ORB-SLAM2, ORB-SLAM3
-  /// when the covisible check passes).
-  int keyframes = 1;
+  /// Next keyframes that must find the loop again before it is corrected. 0 (default): corrected
+  /// at once, as ORB-SLAM2 and ORB-SLAM3 with the covisible check passed. Off by default because
+  /// on the training renders it stopped no look-alike: k07s2006's 231 -> 174 (47 m apart) was
+  /// found again with 142 reprojected matches, the true loops with 198-434 (docs/SLAM.md,
+  /// "Temporal confirmation"); the correction-size and rotation bounds stop it.
+  int keyframes = 0;
   /// The pending loop is dropped after this many next keyframes in a row that do not find it
   /// (mnLoopNumNotFound >= 2).
   int max_misses = 2;

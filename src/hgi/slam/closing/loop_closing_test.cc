@@ -64,7 +64,8 @@ BowPlaceSettings TestBowSettings() {
   return s;
 }
 
-LoopRun RunLoop(bool close_loops, std::size_t frames, bool sequential = true) {
+LoopRun RunLoop(bool close_loops, std::size_t frames, bool sequential = true,
+                int confirm_keyframes = 0) {
   LoopRun r;
   sim::SimSettings settings;
   settings.seed = 1;
@@ -74,7 +75,9 @@ LoopRun RunLoop(bool close_loops, std::size_t frames, bool sequential = true) {
   auto place = std::make_unique<BowPlaceRecognizer>(TestVocabulary(), TestBowSettings());
   std::unique_ptr<LoopCandidateSource> source;
   if (close_loops) source = std::make_unique<OrbLoopSource>(*place);
-  r.system = std::make_unique<System>(HalfKitti(), testing::FramesAsTheyAre(), SystemOptions{sequential},
+  SlamSettings slam = testing::FramesAsTheyAre();
+  slam.loop_closing.confirmation.keyframes = confirm_keyframes;
+  r.system = std::make_unique<System>(HalfKitti(), slam, SystemOptions{sequential},
                                       std::move(place), std::move(source));
   auto context = r.sim->makeContext();
   r.frames = std::min(frames, r.sim->frameCount());
@@ -146,23 +149,48 @@ TEST(LoopClosing, ClosesARenderedLoopEndToEnd) {
                 c.covisible_matches.size());
     EXPECT_GE(c.covisible_verified, covisible.min_keyframes);
   }
-  // Each loop was verified at one keyframe and found again from the next before it was
-  // corrected (temporal confirmation); a verified loop may also go unconfirmed.
-  EXPECT_GE(accepted, static_cast<int>(loops.size()));
-  const int confirm = LoopClosingSettings{}.confirmation.keyframes;
-  const auto confirmations = r.system->loopClosing()->confirmationRecords();
+  EXPECT_EQ(accepted, static_cast<int>(loops.size()));
   for (const auto& l : loops) {
-    EXPECT_EQ(l.confirmations, confirm);
+    EXPECT_EQ(l.confirmations, 0);  // corrected where verified (the default)
+    EXPECT_EQ(l.detected_frame, l.query_frame);
+  }
+  EXPECT_TRUE(r.system->loopClosing()->confirmationRecords().empty());
+  EXPECT_GE(r.system->loopClosing()->globalBAsFinished(), 1);
+  // Without loop closing this run ends at 0.3% (measured: 0.32% over 320 frames).
+  EXPECT_LT(r.ate, 0.002 * r.length);
+}
+
+TEST(LoopClosing, ConfirmsTheLoopFromTheNextKeyFrameBeforeCorrectingIt) {
+  // LoopClosing.confirmKeyFrames 1: verified at one keyframe, found again from the next (ORB-
+  // SLAM3's thresholds), corrected there with the verified similarity carried to it.
+  const LoopRun r = RunLoop(true, kFrames, true, 1);
+  const auto loops = r.system->loopClosing()->loops();
+  const auto confirmations = r.system->loopClosing()->confirmationRecords();
+  std::printf("with confirmation: %zu loops, %zu confirmation tries; ATE %.3f%%\n", loops.size(),
+              confirmations.size(), 100 * r.ate / r.length);
+  ASSERT_GE(loops.size(), 1u);
+  const auto& truth = r.sim->groundTruth().poses;
+  for (const auto& l : loops) {
+    EXPECT_LT((truth[l.query_frame].pose.translation() - truth[l.matched_frame].pose.translation())
+                  .norm(),
+              10.0);
+    EXPECT_EQ(l.confirmations, 1);
     EXPECT_LT(l.detected_frame, l.query_frame);
+    EXPECT_GE(l.projected_matches, LoopClosingSettings{}.min_projected_matches);
     const auto corrected = std::find_if(
         confirmations.begin(), confirmations.end(),
         [&](const auto& c) { return c.frame == l.query_frame && c.outcome == "corrected"; });
     ASSERT_NE(corrected, confirmations.end());
+    std::printf(
+        "loop %llu -> %llu verified at frame %llu: %d projected, %d optimised, %d "
+        "reprojected\n",
+        static_cast<unsigned long long>(l.query_frame),
+        static_cast<unsigned long long>(l.matched_frame),
+        static_cast<unsigned long long>(l.detected_frame), corrected->projected,
+        corrected->optimised, corrected->reprojected);
     EXPECT_EQ(corrected->detected_frame, l.detected_frame);
     EXPECT_GE(corrected->reprojected, LoopClosingSettings{}.confirmation.min_reprojected);
   }
-  EXPECT_GE(r.system->loopClosing()->globalBAsFinished(), 1);
-  // Without loop closing this run ends at 0.3% (measured: 0.32% over 320 frames).
   EXPECT_LT(r.ate, 0.002 * r.length);
 }
 
