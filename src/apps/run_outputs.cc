@@ -419,7 +419,11 @@ std::optional<AteReport> WriteRunOutputs(const std::string& dir, const slam::Sys
     timing["loop_global_ba_wall"] = ToJson(closing->globalBATiming().summary());
     WriteLoops(file("loops.csv"), loops, distances);
     WriteLoopCandidates(file("loop_candidates.csv"), closing->candidateRecords(), source);
-    WriteLoopConfirmations(file("loop_confirmations.csv"), closing->confirmationRecords(), source);
+    if (closing->confirmsLoops())
+      WriteLoopConfirmations(file("loop_confirmations.csv"), closing->confirmationRecords(),
+                             source);
+    else
+      fs::remove(file("loop_confirmations.csv"), ec);
     const auto queries = closing->queryRecords();
     if (!queries.empty())
       WriteLoopQueries(file("loop_queries.csv"), queries, source);
@@ -477,8 +481,9 @@ std::optional<AteReport> WriteRunOutputs(const std::string& dir, const slam::Sys
                   {"rejected_implausible_correction", c.implausible},
                   {"rejected_implausible_rotation", c.implausible_rotation},
                   {"rejected_not_in_covisibles", c.not_in_covisibles},
-                  {"verified_awaiting_confirmation", c.pending},
+                  {"verified_for_confirmation", c.pending},
                   {"rejected_unconfirmed", c.unconfirmed},
+                  {"replaced_while_unconfirmed", c.replaced},
                   {"global_ba_finished", closing->globalBAsFinished()},
                   {"global_ba_interrupted", closing->globalBAsInterrupted()}};
     if (judged == static_cast<int>(loops.size())) {

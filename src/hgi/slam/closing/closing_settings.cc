@@ -52,6 +52,8 @@ LoopClosingSettings LoopClosingSettings::FromSettings(const io::Settings& s) {
   c.min_reprojected = s.getInt("LoopClosing.confirmMinReprojected", c.min_reprojected);
   if (c.keyframes < 0)
     throw InputError(s.path(), "LoopClosing.confirmKeyFrames must not be negative");
+  if (c.min_projected < 0 || c.min_optimised < 0 || c.min_reprojected < 0)
+    throw InputError(s.path(), "LoopClosing.confirmMin* must not be negative");
   if (c.max_misses < 1)
     throw InputError(s.path(), "LoopClosing.confirmMaxMisses must be at least 1");
   o.essential_min_weight = s.getInt("LoopClosing.essentialMinWeight", o.essential_min_weight);

@@ -60,8 +60,9 @@ struct LoopConfirmationSettings {
   /// The pending loop is dropped after this many next keyframes in a row that do not find it
   /// (mnLoopNumNotFound >= 2).
   int max_misses = 2;
-  int min_projected = 30;           ///< nProjMatches: matches with the carried similarity
-  int min_optimised = 50;           ///< nProjOptMatches: inliers of OptimizeSim3 on them
+  int min_projected = 30;  ///< nProjMatches: matches with the carried similarity
+  /// nProjOptMatches: inliers of OptimizeSim3 on them (ORB-SLAM3 takes more than 50)
+  int min_optimised = 50;
   int min_reprojected = 100;        ///< nProjMatchesRep: matches with the optimised similarity
   float radius = 3.0f;              ///< FindMatchesByProjection: SearchByProjection(..., 3, 1.5)
   float hamming_ratio = 1.5f;       ///< the same call: best distance <= TH_LOW * 1.5

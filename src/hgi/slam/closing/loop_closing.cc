@@ -150,9 +150,14 @@ void LoopClosing::process(const std::shared_ptr<KeyFrame>& keyframe) {
   keyframe->setNotErase();
   // A loop verified at an earlier keyframe is tried first; a keyframe that finds it again is
   // not queried for another (ORB-SLAM3's NewDetectCommonRegions).
-  if (pending_ && confirm(keyframe)) {
-    detection_timing_.add(detection_timer.elapsedMs());
-    return;
+  if (pending_) {
+    std::optional<LoopVerification> confirmed;
+    if (confirm(keyframe, &confirmed)) {
+      source_->skipped(keyframe);
+      detection_timing_.add(detection_timer.elapsedMs());
+      if (confirmed) correct(keyframe, *confirmed);
+      return;
+    }
   }
   const auto candidates = source_->candidates(keyframe);
   detection_timing_.add(detection_timer.elapsedMs());
@@ -176,44 +181,66 @@ void LoopClosing::process(const std::shared_ptr<KeyFrame>& keyframe) {
   accept(keyframe, loop);
 }
 
+bool LoopClosing::heldByPending(const std::shared_ptr<KeyFrame>& keyframe) const {
+  return pending_ && (keyframe == pending_->last || keyframe == pending_->loop.matched);
+}
+
+void LoopClosing::release(const std::shared_ptr<KeyFrame>& keyframe) {
+  // The erase guard is one flag, not a count: a keyframe the pending loop needs stays kept.
+  if (keyframe && !heldByPending(keyframe)) keyframe->setErase(map_);
+}
+
 void LoopClosing::accept(const std::shared_ptr<KeyFrame>& keyframe, LoopVerification& loop) {
   loop.record.detected_frame = keyframe->frame_id;
   if (settings_.confirmation.keyframes <= 0) {
     correct(keyframe, loop);
     return;
   }
-  // A newer verified loop replaces one still waiting (ORB-SLAM3 does the same).
-  dropPending();
+  // A newer verified loop replaces one still waiting (ORB-SLAM3 does the same); the old one's
+  // keyframes are released unless the new one holds them too.
+  std::optional<PendingLoop> previous = std::move(pending_);
   PendingLoop p;
   p.last = keyframe;
   p.S_lw = loop.S_cw;
   p.loop = std::move(loop);
   pending_ = std::move(p);
+  if (previous) {
+    release(previous->last);
+    release(previous->loop.matched);
+  }
   std::lock_guard lock(records_mutex_);
   ++counts_.pending;
+  counts_.replaced += previous.has_value();
 }
 
 void LoopClosing::dropPending() {
   if (!pending_) return;
-  pending_->last->setErase(map_);
-  pending_->loop.matched->setErase(map_);
+  const PendingLoop p = std::move(*pending_);
   pending_.reset();
+  release(p.last);
+  release(p.loop.matched);
 }
 
-bool LoopClosing::confirm(const std::shared_ptr<KeyFrame>& keyframe) {
+bool LoopClosing::confirm(const std::shared_ptr<KeyFrame>& keyframe,
+                          std::optional<LoopVerification>* confirmed) {
   PendingLoop& p = *pending_;
-  const auto& matched = p.loop.matched;
+  const std::shared_ptr<KeyFrame> matched = p.loop.matched;
   LoopConfirmationRecord r;
   r.keyframe = keyframe->id;
   r.frame = keyframe->frame_id;
   r.detected_frame = p.loop.record.detected_frame;
   r.matched_keyframe = matched->id;
   r.matched_frame = matched->frame_id;
+  const bool usable = !matched->isBad() && !p.last->isBad();
   LoopConfirmation c;
   CorrectionPlausibility correction;
-  if (!matched->isBad() && !p.last->isBad()) {
+  if (usable) {
+    Sim3OptimizationSettings optimization;
+    optimization.chi2 = settings_.confirmation.optimization_chi2;
+    optimization.iterations = settings_.sim3_optimization_iterations;
+    optimization.refine_iterations = settings_.sim3_refine_iterations;
     c = ConfirmLoop(*keyframe, *p.last, p.S_lw, *matched, p.loop.loop_points,
-                    settings_.confirmation, matcher_);
+                    settings_.confirmation, optimization, matcher_);
     r.travel = keyFramePath(matched->id, keyframe->id);
     correction = CheckCorrection(keyframe->pose(), ToSE3(c.S_cw), r.travel, settings_);
     r.rotation_deg = correction.rotation_deg;
@@ -222,15 +249,32 @@ bool LoopClosing::confirm(const std::shared_ptr<KeyFrame>& keyframe) {
   r.projected = c.projected;
   r.optimised = c.optimised;
   r.reprojected = c.reprojected;
-  const bool found = c.confirmed && correction.plausible();
+  const double travel = r.travel;
+  const bool last_needed = p.confirmations + 1 >= settings_.confirmation.keyframes;
+  // The points fused into the correcting keyframe are found as verification finds them
+  // (ORB-SLAM2's SearchByProjection within 10 px at TH_LOW), not with the confirmation's looser
+  // Hamming bound: a wrong fusion joins two places for good. They must reach verification's
+  // acceptance count too.
+  PointMatches fused;
+  int fused_count = 0;
+  if (c.confirmed && correction.plausible() && last_needed) {
+    fused.assign(keyframe->keypoints.size(), nullptr);
+    fused_count = SearchByProjectionSim3(*keyframe, c.S_cw, p.loop.loop_points, &fused,
+                                         settings_.projection_radius, matcher_);
+  }
+  const bool found = c.confirmed && correction.plausible() &&
+                     (!last_needed || fused_count >= settings_.min_projected_matches);
   const auto publish = [&](const char* outcome) {
     r.outcome = outcome;
     std::lock_guard lock(records_mutex_);
     confirmation_records_.push_back(std::move(r));
   };
   if (!found) {
-    const bool drop = ++p.misses >= settings_.confirmation.max_misses || matched->isBad();
-    publish(drop ? "dropped" : c.confirmed ? "implausible" : "missed");
+    const bool drop = ++p.misses >= settings_.confirmation.max_misses || !usable;
+    publish(drop                      ? "dropped"
+            : !c.confirmed            ? "missed"
+            : !correction.plausible() ? "implausible"
+                                      : "few_projected");
     if (drop) {
       dropPending();
       std::lock_guard lock(records_mutex_);
@@ -240,33 +284,27 @@ bool LoopClosing::confirm(const std::shared_ptr<KeyFrame>& keyframe) {
   }
   p.misses = 0;
   ++p.confirmations;
-  p.last->setErase(map_);
+  const std::shared_ptr<KeyFrame> previous_last = p.last;
   p.last = keyframe;
   p.S_lw = c.S_cw;
-  if (p.confirmations < settings_.confirmation.keyframes) {
+  release(previous_last);
+  if (!last_needed) {
     publish("confirmed");
-    source_->skipped(keyframe);
     return true;
   }
   publish("corrected");
-  source_->skipped(keyframe);
   LoopVerification loop = std::move(p.loop);
   pending_.reset();
-  // Corrected with the verified similarity carried here, not with the one re-optimised on
-  // this keyframe's looser matches (docs/SLAM.md, "Temporal confirmation": on the tests' loop
-  // the re-optimised one ends at 0.21% ATE, the carried one at 0.08%).
+  // Corrected with the verified similarity carried here, as ORB-SLAM3 does (its
+  // DetectAndReffineSim3FromLastKF optimises one on this keyframe's matches, then reprojects and
+  // corrects with the carried one); docs/SLAM.md, "Temporal confirmation".
   loop.S_cw = c.S_cw;
-  // The points fused into this keyframe are found as verification finds them (ORB-SLAM2's
-  // SearchByProjection within 10 px at TH_LOW), not with the confirmation's looser Hamming
-  // bound: a wrong fusion joins two places for good.
-  loop.current_matches.assign(keyframe->keypoints.size(), nullptr);
-  loop.record.projected_matches =
-      SearchByProjectionSim3(*keyframe, loop.S_cw, loop.loop_points, &loop.current_matches,
-                             settings_.projection_radius, matcher_);
-  loop.record.travel = r.travel;
+  loop.current_matches = std::move(fused);
+  loop.record.projected_matches = fused_count;
+  loop.record.travel = travel;
   loop.record.correction_m = correction.moved;
   loop.record.confirmations = settings_.confirmation.keyframes;
-  correct(keyframe, loop);
+  *confirmed = std::move(loop);
   return true;
 }
 
@@ -429,11 +467,11 @@ LoopVerification LoopClosing::verify(const std::shared_ptr<KeyFrame>& keyframe,
       out.record.source = verified_record->source;
     }
   }
-  const auto release = [&](const std::shared_ptr<KeyFrame>& keep) {
+  const auto release_all = [&](const std::shared_ptr<KeyFrame>& keep) {
     for (const auto& c : candidates)
-      if (c.keyframe && c.keyframe != keep) c.keyframe->setErase(map_);
+      if (c.keyframe != keep) release(c.keyframe);
     for (const auto& kf : references)
-      if (kf != keep) kf->setErase(map_);
+      if (kf != keep) release(kf);
   };
   const auto publish = [&] {
     std::lock_guard lock(records_mutex_);
@@ -445,7 +483,7 @@ LoopVerification LoopClosing::verify(const std::shared_ptr<KeyFrame>& keyframe,
     for (auto& r : records) candidate_records_.push_back(std::move(r));
   };
   if (!out.matched) {
-    release(nullptr);
+    release_all(nullptr);
     publish();
     return out;
   }
@@ -493,8 +531,8 @@ LoopVerification LoopClosing::verify(const std::shared_ptr<KeyFrame>& keyframe,
       keyframe->id, out.matched->id, total, out.record.correction_m, out.record.travel,
       covisible.verified, covisible.matches.size(), r.outcome);
   out.accepted = enough_matches && !implausible && covisible.passed;
-  release(out.accepted ? out.matched : nullptr);
-  if (!out.accepted) out.matched->setErase(map_);
+  release_all(out.accepted ? out.matched : nullptr);
+  if (!out.accepted) release(out.matched);
   {
     std::lock_guard lock(records_mutex_);
     counts_.few_projected += !enough_matches;

@@ -67,8 +67,10 @@ struct LoopConfirmationRecord {
   int projected = 0, optimised = -1, reprojected = -1;
   double rotation_deg = 0, correction_m = 0, travel = 0;
   /// confirmed (the count grows), corrected (the last confirmation: the loop is closed here),
-  /// missed, implausible (found, but the correction fails the plausibility bounds) or dropped
-  /// (missed max_misses times in a row: the loop is forgotten).
+  /// missed, implausible (found, but the correction fails the plausibility bounds),
+  /// few_projected (found, but fewer than min_projected_matches to fuse at the correcting
+  /// keyframe) or dropped (missed max_misses times in a row, or a keyframe of the loop culled:
+  /// the loop is forgotten).
   std::string outcome;
 };
 
@@ -79,26 +81,26 @@ struct LoopCandidateRecord {
   std::uint64_t query_frame = 0, matched_frame = 0;
   double score = 0;
   std::string source;
-  int bow_matches = 0;             ///< with the candidate alone
+  int bow_matches = 0;  ///< with the candidate alone
   /// Good map points the query and the candidate keyframe hold when the query is verified
   /// (the early map's keyframes hold few: docs/SLAM.md, "The KITTI 07 revisit").
   int query_points = 0, matched_points = 0;
   /// With the candidate's covisible keyframes (LoopClosing.bowCandidateCovisibles; -1: off).
   int bow_matches_covisibles = -1;
   std::uint64_t reference_frame = 0;  ///< the keyframe the Sim(3) was solved against
-  int guided_matches = -1;  ///< most matches after the region's guided projection (-1: none)
+  int guided_matches = -1;       ///< most matches after the region's guided projection (-1: none)
   int failed_optimisations = 0;  ///< RANSAC hypotheses with too few inliers after OptimizeSim3
   // From here on only for the candidate whose similarity was verified (-1 / 0 otherwise).
   int sim3_inliers = -1;
   int projected_matches = -1;
   double correction_m = 0, travel = 0, scale = 0;
-  double rotation_deg = 0;               ///< rotation the correction applies to the query
-  std::vector<int> covisible_matches;    ///< per covisible keyframe of the query
+  double rotation_deg = 0;             ///< rotation the correction applies to the query
+  std::vector<int> covisible_matches;  ///< per covisible keyframe of the query
   int covisible_verified = 0;
   /// few_bow_matches, near_query (the candidate's region holds a neighbour of the query),
-  /// ransac_failed, few_guided (no hypothesis reached the guided matches), not_tried (another candidate verified first),
-  /// few_projected, implausible (moved too far), implausible_rotation, not_in_covisibles or
-  /// accepted.
+  /// ransac_failed, few_guided (no hypothesis reached the guided matches), not_tried (another
+  /// candidate verified first), few_projected, implausible (moved too far), implausible_rotation,
+  /// not_in_covisibles or accepted.
   std::string outcome;
 };
 
@@ -106,21 +108,22 @@ struct LoopCandidateRecord {
 struct LoopVerificationCounts {
   int queries = 0, with_candidates = 0, candidates = 0;
   int few_bow_matches = 0, ransac_failed = 0, few_inliers = 0, few_projected = 0, accepted = 0;
-  int implausible = 0;  ///< correction too large for the path travelled
+  int implausible = 0;           ///< correction too large for the path travelled
   int implausible_rotation = 0;  ///< correction turns the query more than drift can
-  int not_in_covisibles = 0;  ///< too few of the query's covisible keyframes see the loop
+  int not_in_covisibles = 0;     ///< too few of the query's covisible keyframes see the loop
   int near_query = 0;  ///< the candidate's covisible region holds a neighbour of the query
   int few_guided = 0;  ///< RANSAC hypotheses with too few matches after the guided projection
-  /// Temporal confirmation: verified loops waiting, and those forgotten unconfirmed.
-  int pending = 0, unconfirmed = 0;
+  /// Temporal confirmation: verified loops put to confirmation, those forgotten unconfirmed
+  /// and those a newer verified loop replaced while they waited.
+  int pending = 0, unconfirmed = 0, replaced = 0;
 };
 
 /// What verifying one keyframe's candidates found.
 struct LoopVerification {
   bool accepted = false;
   std::shared_ptr<KeyFrame> matched;
-  geometry::Sim3 S_cw;                ///< corrected pose of the query keyframe
-  PointMatches current_matches;       ///< per keypoint of the query: the loop point
+  geometry::Sim3 S_cw;           ///< corrected pose of the query keyframe
+  PointMatches current_matches;  ///< per keypoint of the query: the loop point
   std::vector<std::shared_ptr<MapPoint>> loop_points;  ///< points of the matched neighbourhood
   LoopRecord record;
 };
@@ -161,6 +164,8 @@ class LoopClosing {
   std::vector<LoopRecord> loops() const;
   std::vector<LoopCandidateRecord> candidateRecords() const;
   std::vector<LoopConfirmationRecord> confirmationRecords() const;
+  /// Loops wait for the next keyframes' confirmation (LoopClosing.confirmKeyFrames > 0).
+  bool confirmsLoops() const { return settings_.confirmation.keyframes > 0; }
   /// The candidate source's per-query records (LoopClosing.recordQueries; empty otherwise).
   std::vector<LoopQueryRecord> queryRecords() const { return source_->queryRecords(); }
   LoopVerificationCounts counts() const;
@@ -194,10 +199,14 @@ class LoopClosing {
   void correct(const std::shared_ptr<KeyFrame>& keyframe, LoopVerification& loop);
   /// Waits for confirmation, or corrects at once when none is asked for.
   void accept(const std::shared_ptr<KeyFrame>& keyframe, LoopVerification& loop);
-  /// Tries the pending loop from `keyframe`; true when the keyframe confirmed it (and, with
-  /// enough confirmations, the loop was corrected there).
-  bool confirm(const std::shared_ptr<KeyFrame>& keyframe);
+  /// Tries the pending loop from `keyframe`; true when the keyframe confirmed it. With enough
+  /// confirmations `confirmed` receives the loop to correct at `keyframe`.
+  bool confirm(const std::shared_ptr<KeyFrame>& keyframe,
+               std::optional<LoopVerification>* confirmed);
   void dropPending();
+  bool heldByPending(const std::shared_ptr<KeyFrame>& keyframe) const;
+  /// Lets the keyframe be culled again, unless the pending loop holds it.
+  void release(const std::shared_ptr<KeyFrame>& keyframe);
   /// The shortest keyframe path from `first` to `last`, through the loop edges of the loops
   /// closed so far (ShortestKeyFramePath): the path the drift has grown over.
   double keyFramePath(std::uint64_t first, std::uint64_t last) const;

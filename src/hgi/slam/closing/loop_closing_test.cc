@@ -262,8 +262,9 @@ void CheckBowRegionVerification(LoopRun& r) {
   EXPECT_GE(records[1].bow_matches_covisibles, records[1].bow_matches);
 }
 
-// ORB-SLAM3's temporal confirmation on the closed run's map: the keyframe after the loop's
-// query finds the loop's points again through its pose relative to the query; placed at a
+// ORB-SLAM3's temporal confirmation on the closed run's map (after the correction, so only the
+// function's arithmetic and thresholds are checked): the keyframe before the loop's query finds
+// the loop's points again through its pose relative to the query; placed at a
 // keyframe of another place (the most similar one more than 30 m away, a look-alike), the
 // keyframe after a first-lap query does not find that place's points.
 void CheckTemporalConfirmation(LoopRun& r) {
@@ -296,8 +297,9 @@ void CheckTemporalConfirmation(LoopRun& r) {
   for (const auto& kf : keyframes)
     if (kf->id < query->id && (!next || kf->id > next->id)) next = kf;
   ASSERT_TRUE(next);
-  const LoopConfirmation same = ConfirmLoop(*next, *query, geometry::Sim3(query->pose()), *matched,
-                                            loop_points(matched), settings, MatcherSettings{});
+  const LoopConfirmation same =
+      ConfirmLoop(*next, *query, geometry::Sim3(query->pose()), *matched, loop_points(matched),
+                  settings, Sim3OptimizationSettings{}, MatcherSettings{});
   std::printf(
       "the loop from the keyframe before its query: %d projected, %d optimised, %d "
       "reprojected\n",
@@ -321,7 +323,7 @@ void CheckTemporalConfirmation(LoopRun& r) {
   // As if the first-lap query had been verified against the look-alike where it stands.
   const LoopConfirmation other =
       ConfirmLoop(*after, *first_lap, geometry::Sim3(look_alike->pose()), *look_alike,
-                  loop_points(look_alike), settings, MatcherSettings{});
+                  loop_points(look_alike), settings, Sim3OptimizationSettings{}, MatcherSettings{});
   std::printf("a look-alike from the next keyframe: %d projected, %d optimised, %d reprojected\n",
               other.projected, other.optimised, other.reprojected);
   EXPECT_FALSE(other.confirmed);

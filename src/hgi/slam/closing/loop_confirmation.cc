@@ -26,6 +26,7 @@ LoopConfirmation ConfirmLoop(const KeyFrame& next, const KeyFrame& last, const g
                              const KeyFrame& matched,
                              const std::vector<std::shared_ptr<MapPoint>>& loop_points,
                              const LoopConfirmationSettings& settings,
+                             const Sim3OptimizationSettings& optimization,
                              const MatcherSettings& matcher) {
   LoopConfirmation out;
   MatcherSettings loose = matcher;
@@ -44,8 +45,6 @@ LoopConfirmation ConfirmLoop(const KeyFrame& next, const KeyFrame& last, const g
   const auto corr =
       Sim3Correspondences(next, matched, matches, settings.optimization_chi2, &slots, true);
   std::vector<bool> kept(corr.size(), true);
-  Sim3OptimizationSettings optimization;
-  optimization.chi2 = settings.optimization_chi2;
   out.optimised =
       OptimizeSim3(corr, ProjectionOf(next), ProjectionOf(matched), &S_nm, &kept, optimization);
   if (out.optimised < settings.min_optimised) return out;

@@ -11,6 +11,7 @@
 #include "hgi/geometry/se3.h"
 #include "hgi/slam/closing/closing_settings.h"
 #include "hgi/slam/closing/loop_matching.h"
+#include "hgi/slam/closing/sim3_optimizer.h"
 #include "hgi/slam/match/matcher_settings.h"
 
 namespace hgi::slam {
@@ -25,9 +26,10 @@ struct LoopConfirmation {
   int reprojected = -1;  ///< matches with the optimised similarity (-1: not reached)
   /// The keyframe's corrected pose carried from the last one: what the loop is corrected with.
   geometry::Sim3 S_cw;
-  /// The similarity optimised on the keyframe's own matches, which the loop must hold under to
-  /// be found again (ORB-SLAM3 corrects with it; we do not: docs/SLAM.md, "Temporal
-  /// confirmation").
+  /// The similarity optimised on the keyframe's own matches, under which the loop must be found
+  /// again. ORB-SLAM3 optimises one too but reprojects with the carried similarity (its scale
+  /// set to 1); we reproject with the optimised one, the stricter test (docs/SLAM.md,
+  /// "Temporal confirmation").
   geometry::Sim3 S_cw_optimised;
   PointMatches matches;  ///< per keypoint of the keyframe: the loop point (when confirmed)
 };
@@ -39,6 +41,7 @@ LoopConfirmation ConfirmLoop(const KeyFrame& next, const KeyFrame& last, const g
                              const KeyFrame& matched,
                              const std::vector<std::shared_ptr<MapPoint>>& loop_points,
                              const LoopConfirmationSettings& settings,
+                             const Sim3OptimizationSettings& optimization,
                              const MatcherSettings& matcher);
 
 }  // namespace hgi::slam
