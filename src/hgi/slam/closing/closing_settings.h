@@ -63,10 +63,10 @@ struct LoopConfirmationSettings {
   int min_projected = 30;  ///< nProjMatches: matches with the carried similarity
   /// nProjOptMatches: inliers of OptimizeSim3 on them (ORB-SLAM3 takes more than 50)
   int min_optimised = 50;
-  int min_reprojected = 100;        ///< nProjMatchesRep: matches with the optimised similarity
-  float radius = 3.0f;              ///< FindMatchesByProjection: SearchByProjection(..., 3, 1.5)
-  float hamming_ratio = 1.5f;       ///< the same call: best distance <= TH_LOW * 1.5
-  double optimization_chi2 = 10.0;  ///< OptimizeSim3(..., 10, ...)
+  int min_reprojected = 100;   ///< nProjMatchesRep: matches with the optimised similarity
+  float radius = 3.0f;         ///< FindMatchesByProjection: SearchByProjection(..., 3, 1.5)
+  float hamming_ratio = 1.5f;  ///< the same call: best distance <= TH_LOW * 1.5
+  // OptimizeSim3 runs with verification's sim3_optimization_* (ORB-SLAM3: th2 10 in both).
 };
 
 struct LoopClosingSettings {

@@ -1,7 +1,6 @@
 #include "hgi/slam/closing/covisible_verification.h"
 
-#include <cmath>
-
+#include "hgi/slam/closing/common_region.h"
 #include "hgi/slam/closing/loop_matching.h"
 #include "hgi/slam/data/keyframe.h"
 
@@ -12,14 +11,12 @@ CovisibleVerification VerifyInCovisibles(const KeyFrame& query, const geometry::
                                          const CovisibleVerificationSettings& settings,
                                          const MatcherSettings& matcher) {
   CovisibleVerification out;
-  MatcherSettings loose = matcher;
-  loose.th_low = static_cast<int>(std::lround(matcher.th_low * settings.hamming_ratio));
   const geometry::SE3 T_wq = query.inversePose();
   for (const auto& kf : query.bestCovisibles(settings.keyframes)) {
     if (!kf || kf->isBad()) continue;
     const geometry::Sim3 S_jw = geometry::Sim3(kf->pose() * T_wq) * S_qw;
-    PointMatches matches(kf->keypoints.size());
-    const int n = SearchByProjectionSim3(*kf, S_jw, loop_points, &matches, settings.radius, loose);
+    const int n = CountMatches(FindMatchesByProjection(*kf, S_jw, loop_points, settings.radius,
+                                                       settings.hamming_ratio, matcher));
     out.matches.push_back(n);
     out.verified += n >= settings.min_matches;
   }

@@ -181,6 +181,14 @@ void LoopClosing::process(const std::shared_ptr<KeyFrame>& keyframe) {
   accept(keyframe, loop);
 }
 
+Sim3OptimizationSettings LoopClosing::sim3Optimization() const {
+  Sim3OptimizationSettings o;
+  o.chi2 = settings_.sim3_optimization_chi2;
+  o.iterations = settings_.sim3_optimization_iterations;
+  o.refine_iterations = settings_.sim3_refine_iterations;
+  return o;
+}
+
 bool LoopClosing::heldByPending(const std::shared_ptr<KeyFrame>& keyframe) const {
   return pending_ && (keyframe == pending_->last || keyframe == pending_->loop.matched);
 }
@@ -235,12 +243,8 @@ bool LoopClosing::confirm(const std::shared_ptr<KeyFrame>& keyframe,
   LoopConfirmation c;
   CorrectionPlausibility correction;
   if (usable) {
-    Sim3OptimizationSettings optimization;
-    optimization.chi2 = settings_.confirmation.optimization_chi2;
-    optimization.iterations = settings_.sim3_optimization_iterations;
-    optimization.refine_iterations = settings_.sim3_refine_iterations;
     c = ConfirmLoop(*keyframe, *p.last, p.S_lw, *matched, p.loop.loop_points,
-                    settings_.confirmation, optimization, matcher_);
+                    settings_.confirmation, sim3Optimization(), matcher_);
     r.travel = keyFramePath(matched->id, keyframe->id);
     correction = CheckCorrection(keyframe->pose(), ToSE3(c.S_cw), r.travel, settings_);
     r.rotation_deg = correction.rotation_deg;
@@ -389,10 +393,7 @@ LoopVerification LoopClosing::verify(const std::shared_ptr<KeyFrame>& keyframe,
   // Round-robin RANSAC over the candidates until one gives a verified similarity.
   std::vector<bool> open(trials.size(), true);
   std::size_t remaining = trials.size();
-  Sim3OptimizationSettings optimization;
-  optimization.chi2 = settings_.sim3_optimization_chi2;
-  optimization.iterations = settings_.sim3_optimization_iterations;
-  optimization.refine_iterations = settings_.sim3_refine_iterations;
+  const Sim3OptimizationSettings optimization = sim3Optimization();
   const auto close = [&](std::size_t k) {
     open[k] = false;
     --remaining;

@@ -22,6 +22,7 @@
 #include "hgi/slam/closing/closing_settings.h"
 #include "hgi/slam/closing/loop_candidate_source.h"
 #include "hgi/slam/closing/loop_matching.h"
+#include "hgi/slam/closing/sim3_optimizer.h"
 #include "hgi/slam/match/matcher_settings.h"
 #include "hgi/slam/optimize/optimizer_settings.h"
 #include "hgi/util/bounded_queue.h"
@@ -205,6 +206,8 @@ class LoopClosing {
                std::optional<LoopVerification>* confirmed);
   void dropPending();
   bool heldByPending(const std::shared_ptr<KeyFrame>& keyframe) const;
+  /// OptimizeSim3's settings, shared by verification and confirmation (LoopClosing.sim3*).
+  Sim3OptimizationSettings sim3Optimization() const;
   /// Lets the keyframe be culled again, unless the pending loop holds it.
   void release(const std::shared_ptr<KeyFrame>& keyframe);
   /// The shortest keyframe path from `first` to `last`, through the loop edges of the loops

@@ -1,26 +1,11 @@
 #include "hgi/slam/closing/loop_confirmation.h"
 
-#include <cmath>
-
 #include "hgi/slam/closing/common_region.h"
 #include "hgi/slam/closing/sim3_correspondences.h"
 #include "hgi/slam/closing/sim3_optimizer.h"
 #include "hgi/slam/data/keyframe.h"
 
 namespace hgi::slam {
-
-namespace {
-
-// ORB-SLAM3's FindMatchesByProjection: fresh matches of the loop's points in `keyframe`.
-PointMatches Project(const KeyFrame& keyframe, const geometry::Sim3& S_cw,
-                     const std::vector<std::shared_ptr<MapPoint>>& loop_points,
-                     const LoopConfirmationSettings& settings, const MatcherSettings& loose) {
-  PointMatches matches(keyframe.keypoints.size());
-  SearchByProjectionSim3(keyframe, S_cw, loop_points, &matches, settings.radius, loose);
-  return matches;
-}
-
-}  // namespace
 
 LoopConfirmation ConfirmLoop(const KeyFrame& next, const KeyFrame& last, const geometry::Sim3& S_lw,
                              const KeyFrame& matched,
@@ -29,11 +14,10 @@ LoopConfirmation ConfirmLoop(const KeyFrame& next, const KeyFrame& last, const g
                              const Sim3OptimizationSettings& optimization,
                              const MatcherSettings& matcher) {
   LoopConfirmation out;
-  MatcherSettings loose = matcher;
-  loose.th_low = static_cast<int>(std::lround(matcher.th_low * settings.hamming_ratio));
   // The next keyframe keeps its pose relative to the last one (gScw = gScl * mg2oLoopSlw).
   out.S_cw = geometry::Sim3(next.pose() * last.inversePose()) * S_lw;
-  PointMatches matches = Project(next, out.S_cw, loop_points, settings, loose);
+  PointMatches matches = FindMatchesByProjection(next, out.S_cw, loop_points, settings.radius,
+                                                 settings.hamming_ratio, matcher);
   out.projected = CountMatches(matches);
   if (out.projected < settings.min_projected) return out;
 
@@ -42,15 +26,15 @@ LoopConfirmation ConfirmLoop(const KeyFrame& next, const KeyFrame& last, const g
   const geometry::Sim3 S_mw(matched.pose());
   geometry::Sim3 S_nm = out.S_cw * S_mw.inverse();
   std::vector<std::size_t> slots;
-  const auto corr =
-      Sim3Correspondences(next, matched, matches, settings.optimization_chi2, &slots, true);
+  const auto corr = Sim3Correspondences(next, matched, matches, optimization.chi2, &slots, true);
   std::vector<bool> kept(corr.size(), true);
   out.optimised =
       OptimizeSim3(corr, ProjectionOf(next), ProjectionOf(matched), &S_nm, &kept, optimization);
   if (out.optimised < settings.min_optimised) return out;
 
   out.S_cw_optimised = S_nm * S_mw;
-  matches = Project(next, out.S_cw_optimised, loop_points, settings, loose);
+  matches = FindMatchesByProjection(next, out.S_cw_optimised, loop_points, settings.radius,
+                                    settings.hamming_ratio, matcher);
   out.reprojected = CountMatches(matches);
   if (out.reprojected < settings.min_reprojected) return out;
   out.confirmed = true;

@@ -185,6 +185,17 @@ int SearchByProjectionSim3(const KeyFrame& keyframe, const geometry::Sim3& S_cw,
   return added;
 }
 
+PointMatches FindMatchesByProjection(const KeyFrame& keyframe, const geometry::Sim3& S_cw,
+                                     const std::vector<std::shared_ptr<MapPoint>>& points,
+                                     float radius, float hamming_ratio,
+                                     const MatcherSettings& settings) {
+  MatcherSettings loose = settings;
+  loose.th_low = static_cast<int>(std::lround(settings.th_low * hamming_ratio));
+  PointMatches matches(keyframe.keypoints.size());
+  SearchByProjectionSim3(keyframe, S_cw, points, &matches, radius, loose);
+  return matches;
+}
+
 std::vector<std::shared_ptr<MapPoint>> FuseSim3(const std::shared_ptr<KeyFrame>& keyframe,
                                                 const geometry::Sim3& S_cw,
                                                 const std::vector<std::shared_ptr<MapPoint>>& points,

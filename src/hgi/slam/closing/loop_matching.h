@@ -37,6 +37,13 @@ int SearchByProjectionSim3(const KeyFrame& keyframe, const geometry::Sim3& S_cw,
                            const std::vector<std::shared_ptr<MapPoint>>& points,
                            PointMatches* matches, float radius, const MatcherSettings& settings);
 
+/// ORB-SLAM3's FindMatchesByProjection: fresh matches of `points` in the keyframe through S_cw,
+/// within `radius` pixels and a best distance up to TH_LOW * hamming_ratio.
+PointMatches FindMatchesByProjection(const KeyFrame& keyframe, const geometry::Sim3& S_cw,
+                                     const std::vector<std::shared_ptr<MapPoint>>& points,
+                                     float radius, float hamming_ratio,
+                                     const MatcherSettings& settings);
+
 /// Loop fusion: projects `points` through S_cw into the keyframe; where a keypoint already has
 /// a point, that point is to be replaced by the projected one (returned per input point,
 /// null when none), otherwise the observation is added. Returns the replacements.
