@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <set>
 
 #include "hgi/bow/training.h"
@@ -65,7 +66,7 @@ BowPlaceSettings TestBowSettings() {
 }
 
 LoopRun RunLoop(bool close_loops, std::size_t frames, bool sequential = true,
-                int confirm_keyframes = 0) {
+                LoopConfirmationSettings confirmation = {}) {
   LoopRun r;
   sim::SimSettings settings;
   settings.seed = 1;
@@ -76,7 +77,7 @@ LoopRun RunLoop(bool close_loops, std::size_t frames, bool sequential = true,
   std::unique_ptr<LoopCandidateSource> source;
   if (close_loops) source = std::make_unique<OrbLoopSource>(*place);
   SlamSettings slam = testing::FramesAsTheyAre();
-  slam.loop_closing.confirmation.keyframes = confirm_keyframes;
+  slam.loop_closing.confirmation = confirmation;
   r.system = std::make_unique<System>(HalfKitti(), slam, SystemOptions{sequential},
                                       std::move(place), std::move(source));
   auto context = r.sim->makeContext();
@@ -107,12 +108,24 @@ Eigen::Vector3d TruePosition(const LoopRun& r, const KeyFrame& kf) {
   return r.sim->groundTruth().poses[kf.frame_id].pose.translation();
 }
 
+LoopConfirmationSettings WithoutConfirmation() {
+  LoopConfirmationSettings c;
+  c.keyframes = 0;
+  return c;
+}
+
+LoopConfirmationSettings ConfirmedBy(int keyframes) {
+  LoopConfirmationSettings c;
+  c.keyframes = keyframes;
+  return c;
+}
+
 // One lap is about 230 frames; 260 come back past the start and give the detector the three
 // consistent keyframes it needs. One run serves every test below.
 constexpr std::size_t kFrames = 260;
 
 LoopRun& ClosedLoopRun() {
-  static LoopRun run = RunLoop(true, kFrames);
+  static LoopRun run = RunLoop(true, kFrames, true, WithoutConfirmation());
   return run;
 }
 
@@ -163,7 +176,7 @@ TEST(LoopClosing, ClosesARenderedLoopEndToEnd) {
 TEST(LoopClosing, ConfirmsTheLoopFromTheNextKeyFrameBeforeCorrectingIt) {
   // LoopClosing.confirmKeyFrames 1: verified at one keyframe, found again from the next (ORB-
   // SLAM3's thresholds), corrected there with the verified similarity carried to it.
-  const LoopRun r = RunLoop(true, kFrames, true, 1);
+  const LoopRun r = RunLoop(true, kFrames, true, ConfirmedBy(1));
   const auto loops = r.system->loopClosing()->loops();
   const auto confirmations = r.system->loopClosing()->confirmationRecords();
   std::printf("with confirmation: %zu loops, %zu confirmation tries; ATE %.3f%%\n", loops.size(),
@@ -194,10 +207,86 @@ TEST(LoopClosing, ConfirmsTheLoopFromTheNextKeyFrameBeforeCorrectingIt) {
   EXPECT_LT(r.ate, 0.002 * r.length);
 }
 
+TEST(LoopClosing, ConfirmsOverTwoKeyFramesWhenAsked) {
+  // LoopClosing.confirmKeyFrames 2: one keyframe confirms (the similarity carried on), the
+  // second corrects.
+  const LoopRun r = RunLoop(true, kFrames, true, ConfirmedBy(2));
+  const auto loops = r.system->loopClosing()->loops();
+  const auto confirmations = r.system->loopClosing()->confirmationRecords();
+  std::printf("confirmed by two: %zu loops, %zu confirmation tries; ATE %.3f%%\n", loops.size(),
+              confirmations.size(), 100 * r.ate / r.length);
+  ASSERT_GE(loops.size(), 1u);
+  for (const auto& l : loops) {
+    EXPECT_EQ(l.confirmations, 2);
+    int confirmed = 0, corrected = 0;
+    for (const auto& c : confirmations) {
+      if (c.detected_frame != l.detected_frame) continue;
+      confirmed += c.outcome == "confirmed";
+      corrected += c.outcome == "corrected";
+      if (c.outcome == "corrected") {
+        EXPECT_EQ(c.frame, l.query_frame);
+      } else if (c.outcome == "confirmed") {
+        EXPECT_LT(c.frame, l.query_frame);
+      }
+    }
+    EXPECT_EQ(confirmed, 1);
+    EXPECT_EQ(corrected, 1);
+  }
+  EXPECT_LT(r.ate, 0.002 * r.length);
+}
+
+TEST(LoopClosing, ForgetsOrReplacesAVerifiedLoopTheNextKeyFramesDoNotFindAgain) {
+  // Confirmation that no keyframe can pass (more reprojected matches than a keyframe has
+  // points): every verified loop waits and is never corrected. Along the revisit each next
+  // keyframe misses it and then verifies a loop of its own, which replaces the waiting one
+  // (ORB-SLAM3's DetectCommonRegionsFromBoW after a miss); with one miss allowed, the miss drops
+  // it first (mnLoopNumNotFound).
+  for (const int max_misses : {2, 1}) {
+    LoopConfirmationSettings impossible = ConfirmedBy(1);
+    impossible.min_reprojected = 1000000;
+    impossible.max_misses = max_misses;
+    const LoopRun r = RunLoop(true, kFrames, true, impossible);
+    const auto closing = r.system->loopClosing();
+    const auto confirmations = closing->confirmationRecords();
+    const LoopVerificationCounts counts = closing->counts();
+    std::printf(
+        "unconfirmable, %d miss(es) allowed: %d verified, %d replaced, %d forgotten, %zu "
+        "tries; ATE %.3f%%\n",
+        max_misses, counts.pending, counts.replaced, counts.unconfirmed, confirmations.size(),
+        100 * r.ate / r.length);
+    EXPECT_TRUE(closing->loops().empty());
+    ASSERT_GE(counts.pending, 2);  // the rendered loop is verified along the revisit
+    // Each verified loop ends replaced or dropped, but for one still waiting when the run ends.
+    EXPECT_LE(counts.unconfirmed + counts.replaced, counts.pending);
+    EXPECT_GE(counts.unconfirmed + counts.replaced + 1, counts.pending);
+    std::map<std::uint64_t, std::vector<std::string>> tries;  // per verifying frame
+    for (const auto& c : confirmations) tries[c.detected_frame].push_back(c.outcome);
+    int dropped = 0;
+    for (const auto& [frame, outcomes] : tries) {
+      ASSERT_FALSE(outcomes.empty());
+      EXPECT_LE(static_cast<int>(outcomes.size()), max_misses) << "frame " << frame;
+      for (std::size_t i = 0; i + 1 < outcomes.size(); ++i) EXPECT_EQ(outcomes[i], "missed");
+      dropped += outcomes.back() == "dropped";
+      if (outcomes.back() == "dropped") {
+        EXPECT_EQ(static_cast<int>(outcomes.size()), max_misses) << "frame " << frame;
+      }
+    }
+    EXPECT_EQ(dropped, counts.unconfirmed);
+    if (max_misses == 1) {
+      EXPECT_GE(counts.unconfirmed, 1);
+      EXPECT_EQ(counts.replaced, 0);  // dropped before the keyframe verifies its own
+    } else {
+      EXPECT_GE(counts.replaced, 1);
+    }
+    // Without a correction the drift stays (0.32% without loop closing, 0.07% with).
+    EXPECT_GT(r.ate, 0.002 * r.length);
+  }
+}
+
 TEST(LoopClosing, ClosesTheLoopInItsOwnThread) {
   // Local mapping, loop closing and the global BA in their own threads (under ThreadSanitizer
   // with scripts/tsan.sh); timing decides when the loop is found, so only the outcome is fixed.
-  const LoopRun r = RunLoop(true, kFrames, false);
+  const LoopRun r = RunLoop(true, kFrames, false, WithoutConfirmation());
   const auto loops = r.system->loopClosing()->loops();
   std::printf("threaded: %zu loops, %d global BA finished, %d interrupted; ATE %.3f%%\n",
               loops.size(), r.system->loopClosing()->globalBAsFinished(),
