@@ -64,6 +64,11 @@ TEST(SlamSettings, LoopClosingBowRegionAndQueryRecordsAreSettings) {
   const auto s = SlamSettings::FromSettings(io::Settings::FromString(
       "%YAML:1.0\nLoopClosing.bowCandidateCovisibles: 10\nLoopClosing.recordQueries: 1\n"));
   EXPECT_EQ(s.loop_closing.bow_candidate_covisibles, 10u);  // ORB-SLAM3's nNumCovisibles
+  EXPECT_EQ(SlamSettings{}.loop_closing.bow_candidate_covisibles, 10u);  // the default
+  EXPECT_EQ(SlamSettings::FromSettings(
+                io::Settings::FromString("%YAML:1.0\nLoopClosing.bowCandidateCovisibles: 0\n"))
+                .loop_closing.bow_candidate_covisibles,
+            0u);  // ORB-SLAM2's ComputeSim3
   EXPECT_TRUE(s.loop_closing.orb.record_queries);
   EXPECT_FALSE(SlamSettings{}.loop_closing.orb.record_queries);
   EXPECT_THROW(SlamSettings::FromSettings(
@@ -88,7 +93,7 @@ TEST(SlamSettings, TemporalLoopConfirmationIsASetting) {
   EXPECT_EQ(s.loop_closing.confirmation.keyframes, 2);
   EXPECT_EQ(s.loop_closing.confirmation.min_reprojected, 80);
   const LoopConfirmationSettings defaults = SlamSettings{}.loop_closing.confirmation;
-  EXPECT_EQ(defaults.keyframes, 0);          // off: corrected where verified
+  EXPECT_EQ(defaults.keyframes, 1);          // ORB-SLAM3's: the next keyframe must find it
   EXPECT_EQ(defaults.min_projected, 30);     // ORB-SLAM3's nProjMatches
   EXPECT_EQ(defaults.min_optimised, 50);     // nProjOptMatches
   EXPECT_EQ(defaults.min_reprojected, 100);  // nProjMatchesRep

@@ -51,12 +51,14 @@ struct CovisibleVerificationSettings {
 /// find it again. ORB-SLAM3 skips it when 3 covisible keyframes verify, which the renders'
 /// look-alike streets pass from 10 of 10, so here it can be asked for always.
 struct LoopConfirmationSettings {
-  /// Next keyframes that must find the loop again before it is corrected. 0 (default): corrected
-  /// at once, as ORB-SLAM2 and ORB-SLAM3 with the covisible check passed. Off by default because
-  /// on the training renders it stopped no look-alike: k07s2006's 231 -> 174 (47 m apart) was
-  /// found again with 142 reprojected matches, the true loops with 198-434 (docs/SLAM.md,
-  /// "Temporal confirmation"); the correction-size and rotation bounds stop it.
-  int keyframes = 0;
+  /// Next keyframes that must find the loop again before it is corrected (ORB-SLAM3: 1 when the
+  /// covisible keyframes do not verify it). 0: corrected at once, as ORB-SLAM2. Default 1, with
+  /// the BoW region (above): on the training renders it dropped the four look-alikes that passed
+  /// verification with the region (k06s2001's 823 -> 15, 33 m, 38 optimised inliers of the 50
+  /// needed; three of k00s2002, 83-89 m) and every revisit was still corrected (docs/SLAM.md,
+  /// "The region with temporal confirmation, the default"). Alone, without the region, it
+  /// stopped no look-alike (k07s2006's 231 -> 174 was found again; the correction bounds stop it).
+  int keyframes = 1;
   /// The pending loop is dropped after this many next keyframes in a row that do not find it
   /// (mnLoopNumNotFound >= 2).
   int max_misses = 2;
@@ -78,8 +80,13 @@ struct LoopClosingSettings {
   /// The BoW matches are searched in the candidate and this many of its best covisible
   /// keyframes, each point once, the Sim(3) solved against the keyframe with the most (ORB-SLAM3
   /// DetectCommonRegionsFromBoW: nNumCovisibles = 10); min_bow_matches then counts the union.
-  /// 0: the candidate alone (ORB-SLAM2's ComputeSim3).
-  std::size_t bow_candidate_covisibles = 0;
+  /// 0: the candidate alone (ORB-SLAM2's ComputeSim3). On by default together with the temporal
+  /// confirmation (below), as ORB-SLAM3 runs them, chosen on the training renders (docs/SLAM.md,
+  /// "The region with temporal confirmation, the default"): the region closes the revisits the
+  /// candidate alone misses when the early map's keyframes hold few points (KITTI 07's), and lets
+  /// more look-alikes through (k06s2001's 823 -> 15, 33 m apart, verified), which the confirmation
+  /// drops.
+  std::size_t bow_candidate_covisibles = 10;
   // With the region (bow_candidate_covisibles > 0), ORB-SLAM3's DetectCommonRegionsFromBoW:
   int region_ransac_min_inliers = 15;  ///< SetRansacParameters(0.99, nBoWInliers = 15, 300)
   /// The region's points projected with the RANSAC similarity: SearchByProjection(..., 8, 1.5)

@@ -65,8 +65,14 @@ BowPlaceSettings TestBowSettings() {
   return s;
 }
 
+// What a test changes in loop closing: the BoW region and the temporal confirmation.
+struct LoopVariant {
+  std::size_t region = LoopClosingSettings{}.bow_candidate_covisibles;
+  LoopConfirmationSettings confirmation;
+};
+
 LoopRun RunLoop(bool close_loops, std::size_t frames, bool sequential = true,
-                LoopConfirmationSettings confirmation = {}) {
+                const LoopVariant& variant = {}) {
   LoopRun r;
   sim::SimSettings settings;
   settings.seed = 1;
@@ -77,7 +83,8 @@ LoopRun RunLoop(bool close_loops, std::size_t frames, bool sequential = true,
   std::unique_ptr<LoopCandidateSource> source;
   if (close_loops) source = std::make_unique<OrbLoopSource>(*place);
   SlamSettings slam = testing::FramesAsTheyAre();
-  slam.loop_closing.confirmation = confirmation;
+  slam.loop_closing.bow_candidate_covisibles = variant.region;
+  slam.loop_closing.confirmation = variant.confirmation;
   r.system = std::make_unique<System>(HalfKitti(), slam, SystemOptions{sequential},
                                       std::move(place), std::move(source));
   auto context = r.sim->makeContext();
@@ -108,16 +115,19 @@ Eigen::Vector3d TruePosition(const LoopRun& r, const KeyFrame& kf) {
   return r.sim->groundTruth().poses[kf.frame_id].pose.translation();
 }
 
-LoopConfirmationSettings WithoutConfirmation() {
-  LoopConfirmationSettings c;
-  c.keyframes = 0;
-  return c;
+// ORB-SLAM2's verification: the candidate alone, corrected where verified.
+LoopVariant OrbSlam2Path() {
+  LoopVariant v;
+  v.region = 0;
+  v.confirmation.keyframes = 0;
+  return v;
 }
 
-LoopConfirmationSettings ConfirmedBy(int keyframes) {
-  LoopConfirmationSettings c;
-  c.keyframes = keyframes;
-  return c;
+// The defaults (ORB-SLAM3's region and confirmation) with `keyframes` confirming.
+LoopVariant ConfirmedBy(int keyframes) {
+  LoopVariant v;
+  v.confirmation.keyframes = keyframes;
+  return v;
 }
 
 // One lap is about 230 frames; 260 come back past the start and give the detector the three
@@ -125,7 +135,7 @@ LoopConfirmationSettings ConfirmedBy(int keyframes) {
 constexpr std::size_t kFrames = 260;
 
 LoopRun& ClosedLoopRun() {
-  static LoopRun run = RunLoop(true, kFrames, true, WithoutConfirmation());
+  static LoopRun run = RunLoop(true, kFrames, true, OrbSlam2Path());
   return run;
 }
 
@@ -164,7 +174,7 @@ TEST(LoopClosing, ClosesARenderedLoopEndToEnd) {
   }
   EXPECT_EQ(accepted, static_cast<int>(loops.size()));
   for (const auto& l : loops) {
-    EXPECT_EQ(l.confirmations, 0);  // corrected where verified (the default)
+    EXPECT_EQ(l.confirmations, 0);  // corrected where verified (ORB-SLAM2)
     EXPECT_EQ(l.detected_frame, l.query_frame);
   }
   EXPECT_TRUE(r.system->loopClosing()->confirmationRecords().empty());
@@ -174,9 +184,10 @@ TEST(LoopClosing, ClosesARenderedLoopEndToEnd) {
 }
 
 TEST(LoopClosing, ConfirmsTheLoopFromTheNextKeyFrameBeforeCorrectingIt) {
-  // LoopClosing.confirmKeyFrames 1: verified at one keyframe, found again from the next (ORB-
-  // SLAM3's thresholds), corrected there with the verified similarity carried to it.
-  const LoopRun r = RunLoop(true, kFrames, true, ConfirmedBy(1));
+  // The defaults (ORB-SLAM3's region, LoopClosing.confirmKeyFrames 1): verified at one keyframe,
+  // found again from the next (ORB-SLAM3's thresholds), corrected there with the verified
+  // similarity carried to it.
+  const LoopRun r = RunLoop(true, kFrames, true);
   const auto loops = r.system->loopClosing()->loops();
   const auto confirmations = r.system->loopClosing()->confirmationRecords();
   std::printf("with confirmation: %zu loops, %zu confirmation tries; ATE %.3f%%\n", loops.size(),
@@ -242,9 +253,9 @@ TEST(LoopClosing, ForgetsOrReplacesAVerifiedLoopTheNextKeyFramesDoNotFindAgain) 
   // (ORB-SLAM3's DetectCommonRegionsFromBoW after a miss); with one miss allowed, the miss drops
   // it first (mnLoopNumNotFound).
   for (const int max_misses : {2, 1}) {
-    LoopConfirmationSettings impossible = ConfirmedBy(1);
-    impossible.min_reprojected = 1000000;
-    impossible.max_misses = max_misses;
+    LoopVariant impossible = ConfirmedBy(1);
+    impossible.confirmation.min_reprojected = 1000000;
+    impossible.confirmation.max_misses = max_misses;
     const LoopRun r = RunLoop(true, kFrames, true, impossible);
     const auto closing = r.system->loopClosing();
     const auto confirmations = closing->confirmationRecords();
@@ -286,7 +297,7 @@ TEST(LoopClosing, ForgetsOrReplacesAVerifiedLoopTheNextKeyFramesDoNotFindAgain) 
 TEST(LoopClosing, ClosesTheLoopInItsOwnThread) {
   // Local mapping, loop closing and the global BA in their own threads (under ThreadSanitizer
   // with scripts/tsan.sh); timing decides when the loop is found, so only the outcome is fixed.
-  const LoopRun r = RunLoop(true, kFrames, false, WithoutConfirmation());
+  const LoopRun r = RunLoop(true, kFrames, false);
   const auto loops = r.system->loopClosing()->loops();
   std::printf("threaded: %zu loops, %d global BA finished, %d interrupted; ATE %.3f%%\n",
               loops.size(), r.system->loopClosing()->globalBAsFinished(),
