@@ -450,9 +450,12 @@ TEST(LoopClosing, VerificationRejectsACandidateFromAnotherPlace) {
     if (d > 30.0 && s > best_score) best_score = s, candidate = kf, distance = d;
   }
   ASSERT_TRUE(candidate);
-  LoopClosing closing(LoopClosingSettings{}, MatcherSettings{}, BundleAdjustmentSettings{},
-                      r.system->map(), *place, r.system->localMapping(),
-                      std::make_unique<OrbLoopSource>(*place));
+  // ORB-SLAM2's verification (the candidate alone); CheckBowRegionVerification below does the
+  // same with the region, the default.
+  LoopClosingSettings orb_slam2;
+  orb_slam2.bow_candidate_covisibles = 0;
+  LoopClosing closing(orb_slam2, MatcherSettings{}, BundleAdjustmentSettings{}, r.system->map(),
+                      *place, r.system->localMapping(), std::make_unique<OrbLoopSource>(*place));
   const LoopVerification v = closing.verify(query, {{candidate, best_score}});
   const auto c = closing.counts();
   std::printf("query frame %llu, candidate frame %llu %.0f m away, BoW score %.3f: %s (few BoW "
