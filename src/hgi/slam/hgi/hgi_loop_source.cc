@@ -37,8 +37,9 @@ std::vector<LoopCandidate> HgiLoopSource::candidates(const std::shared_ptr<KeyFr
   auto fallback = fallback_->candidates(keyframe);
   const double t = keyframe->timestamp;
   latest_timestamp_ = std::max(latest_timestamp_, t);
-  // Matches of the HGI frames near the keyframe in time, each handed on once: a match the
-  // thread delivers after this query (it lags) goes to a later keyframe still near it.
+  // Matches of the HGI frames near the keyframe in time, each handed on once (or to every
+  // keyframe near it, HGI.source.everyKeyFrame): a match the thread delivers after this query
+  // (it lags) goes to a later keyframe still near it.
   const auto matches =
       results_->acceptedBetween(t - settings_.match_window_s, t + settings_.match_window_s);
   if (!results_->storedWithin(t - settings_.near_window_s, t + settings_.near_window_s)) {
@@ -57,7 +58,8 @@ std::vector<LoopCandidate> HgiLoopSource::candidates(const std::shared_ptr<KeyFr
     ++hand_ons_.back().candidates;
   };
   for (const HgiFrameResult& m : matches) {
-    if (m.match_timestamp <= horizon_ || !handed_on_.insert(m.frame).second) continue;
+    if (m.match_timestamp <= horizon_) continue;
+    if (!handed_on_.insert(m.frame).second && !settings_.every_keyframe) continue;
     const auto matched = nearestKeyFrame(m.match_timestamp, *keyframe);
     hand_ons_.push_back({keyframe->id, keyframe->frame_id, t, m.frame, m.match_frame,
                          m.match_timestamp, m.score, matched != nullptr,

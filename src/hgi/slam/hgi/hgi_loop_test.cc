@@ -26,11 +26,12 @@
 #include "hgi/slam/hgi/hgi_frame_feed.h"
 #include "hgi/slam/hgi/hgi_loop_source.h"
 #include "hgi/slam/hgi/hgi_loop_thread.h"
+#include "hgi/slam/hgi/hgi_settings.h"
 #include "hgi/slam/place/bow_place_recognizer.h"
 #include "hgi/slam/system.h"
-#include "hgi/slam/testing/small_loop.h"
 #include "hgi/slam/testing/box_world.h"
 #include "hgi/slam/testing/frames_as_they_are.h"
+#include "hgi/slam/testing/small_loop.h"
 
 namespace hgi::slam {
 namespace {
@@ -237,9 +238,38 @@ TEST(HgiLoopSource, HandsOnTheMatchedKeyFrameAndItsNeighboursInsteadOfOrb) {
   EXPECT_EQ(log[1].hgi_frame, 90u);
   EXPECT_FALSE(log[1].mapped);
   EXPECT_EQ(log[1].candidates, 0);
-  // A match is handed on once.
+  // A match is handed on once (the default, HGI.source.everyKeyFrame 0).
   EXPECT_TRUE(source.candidates(query).empty());
   EXPECT_EQ(source.handOns().size(), 2u);
+}
+
+TEST(HgiLoopSource, HandsAMatchToEveryKeyFrameInItsWindowWhenAsked) {
+  ChainMap m;
+  auto results = std::make_shared<HgiResults>();
+  results->add(Stored(8.2));
+  results->add(Accepted(8.5, 2.1, 0.9));
+  HgiSourceSettings settings;
+  settings.every_keyframe = true;
+  HgiLoopSource source(results, m.map, std::make_unique<FixedSource>(std::vector<LoopCandidate>{}),
+                       settings);
+  // Keyframes 9 and 8 lie within 1 s of the HGI frame: both get keyframe 2 and its neighbours.
+  for (const int q : {9, 8}) {
+    auto ids = Ids(source.candidates(m.kfs[static_cast<std::size_t>(q)]));
+    ASSERT_EQ(ids.size(), 3u) << "keyframe " << q;
+    EXPECT_EQ(ids[0], m.kfs[2]->id);
+  }
+  EXPECT_TRUE(source.candidates(m.kfs[7]).empty());  // 1.5 s from the HGI frame
+  EXPECT_EQ(source.counts().hgi_matches, 2);
+  ASSERT_EQ(source.handOns().size(), 2u);
+  EXPECT_EQ(source.handOns()[1].query_keyframe, m.kfs[8]->id);
+}
+
+TEST(HgiLoopSource, EveryKeyFrameIsASetting) {
+  EXPECT_FALSE(
+      HgiSlamSettings::FromSettings(io::Settings::FromString("%YAML:1.0\n")).source.every_keyframe);
+  EXPECT_TRUE(HgiSlamSettings::FromSettings(
+                  io::Settings::FromString("%YAML:1.0\nHGI.source.everyKeyFrame: 1\n"))
+                  .source.every_keyframe);
 }
 
 TEST(HgiLoopSource, AfterAMapResetDropsMatchesIntoTheOldMap) {

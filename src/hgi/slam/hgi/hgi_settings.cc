@@ -14,6 +14,7 @@ HgiSlamSettings HgiSlamSettings::FromSettings(const io::Settings& s) {
     throw InputError("HGI.thread.niceIncrement", "must be 0 to 19");
   o.source.near_window_s = s.getDouble("HGI.source.nearWindow", o.source.near_window_s);
   o.source.match_window_s = s.getDouble("HGI.source.matchWindow", o.source.match_window_s);
+  o.source.every_keyframe = s.getBool("HGI.source.everyKeyFrame", o.source.every_keyframe);
   o.source.max_keyframe_gap_s = s.getDouble("HGI.source.maxKeyFrameGap", o.source.max_keyframe_gap_s);
   const int neighbours = s.getInt("HGI.source.covisibleNeighbours",
                                   static_cast<int>(o.source.covisible_neighbours));

@@ -30,6 +30,14 @@ struct HgiSourceSettings {
   /// frame matched even when the thread lags. Ours: ORB-SLAM2's longest keyframe gap
   /// (mMaxFrames = fps frames, 1 s), so every HGI frame has a keyframe inside it.
   double match_window_s = 1.0;
+  /// Whether an accepted match goes to every keyframe in its window (HGI.source.everyKeyFrame)
+  /// or only to the first one that queries after it arrives. ORB-SLAM's BoW source gives each
+  /// keyframe of a revisit its own candidates, so a loop verified at one keyframe and not found
+  /// again from the next (LoopClosing.confirmKeyFrames) can be verified anew there. Default off:
+  /// on the training renders (k07s2003-2005, k06s2001) it changed no loop, and it gave a
+  /// wrong-place match (k06s2001, 110 m) 4 verifications instead of 1 (all rejected); on KITTI
+  /// 07 it did not close the revisit either (docs/HGI_SLAM.md, "Session 12").
+  bool every_keyframe = false;
   /// A matched HGI frame maps to the keyframe nearest in time only if it is this close
   /// (HGI.source.maxKeyFrameGap). Ours: twice ORB-SLAM2's longest keyframe gap (mMaxFrames =
   /// fps frames, 1 s).
