@@ -59,7 +59,7 @@ std::vector<LoopCandidate> HgiLoopSource::candidates(const std::shared_ptr<KeyFr
   };
   for (const HgiFrameResult& m : matches) {
     if (m.match_timestamp <= horizon_) continue;
-    if (!handed_on_.insert(m.frame).second && !settings_.every_keyframe) continue;
+    if (!settings_.every_keyframe && !handed_on_.insert(m.frame).second) continue;
     const auto matched = nearestKeyFrame(m.match_timestamp, *keyframe);
     hand_ons_.push_back({keyframe->id, keyframe->frame_id, t, m.frame, m.match_frame,
                          m.match_timestamp, m.score, matched != nullptr,

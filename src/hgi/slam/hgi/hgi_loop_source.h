@@ -1,11 +1,12 @@
 #pragma once
 // Loop candidates from the HGI thread (DESIGN.md section 1): for a keyframe, the HGI
 // detector's accepted matches of the HGI frames near that keyframe in time (those not handed
-// on before) are mapped to the keyframes nearest in time to the matched frames (in the map,
-// not culled), each handed on with its best covisible neighbours. They replace the ORB
-// candidates; verification and correction are loop closing's. When HGI stored nothing near
-// the keyframe in time (the thread lags, skipped those triples, or the camera stood still),
-// the ORB source answers instead. Never waits for the HGI thread: it uses what was delivered.
+// on before, unless HGI.source.everyKeyFrame) are mapped to the keyframes nearest in time to the
+// matched frames (in the map, not culled), each handed on with its best covisible neighbours. They
+// replace the ORB candidates; verification and correction are loop closing's. When HGI stored
+// nothing near the keyframe in time (the thread lags, skipped those triples, or the camera stood
+// still), the ORB source answers instead. Never waits for the HGI thread: it uses what was
+// delivered.
 
 #include <cstdint>
 #include <limits>
@@ -30,7 +31,7 @@ inline constexpr const char* kOrbFallbackName = "orb fallback";
 struct HgiSourceCounts {
   int hgi_queries = 0;       ///< HGI covered the keyframe
   int fallback_queries = 0;  ///< the ORB source answered
-  int hgi_matches = 0;       ///< accepted HGI matches handed on
+  int hgi_matches = 0;       ///< accepted HGI matches handed on (per keyframe with everyKeyFrame)
   int unmapped_matches = 0;  ///< no keyframe near the matched frame in time
 };
 
@@ -72,7 +73,7 @@ class HgiLoopSource : public LoopCandidateSource {
   const Map& map_;
   std::unique_ptr<LoopCandidateSource> fallback_;
   HgiSourceSettings settings_;
-  std::unordered_set<std::size_t> handed_on_;  ///< HGI frames whose match was handed on
+  std::unordered_set<std::size_t> handed_on_;  ///< HGI frames whose match was handed on (once only)
   double latest_timestamp_ = -std::numeric_limits<double>::infinity();  ///< newest keyframe seen
   double horizon_ = -std::numeric_limits<double>::infinity();  ///< matched frames up to it: old map
   HgiSourceCounts counts_;
