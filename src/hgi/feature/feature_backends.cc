@@ -47,14 +47,18 @@ std::string Describe(const std::string& name, const ModelLocation& where) {
 }
 
 // The TorchScript file for the torch engines: HGI.SuperPoint.torchModel (required), else the
-// models folder given by --models or HGI.modelsDir, else $HGI_TORCH_MODELS, else $HGI_MODELS.
+// models folder given by --models or HGI.modelsDir when it holds the file, else
+// $HGI_TORCH_MODELS, else $HGI_MODELS. The TorchScript files are derived (tools/), so they
+// usually live apart from the ONNX folder that --models names: that folder must not hide them.
 ModelLocation LocateTorchModel(const char* file, const HgiFeatureSettings& settings,
                                const ModelOptions& models) {
   const ModelSearch search = SearchFor("", "", settings.superpoint.torch_model,
                                        "HGI.SuperPoint.torchModel", settings, models);
+  if (!search.explicit_file.empty()) return LocateModel(file, search);
+  if (!search.models_dir.empty())
+    if (ModelLocation where = LocateModel(file, search); !where.path.empty()) return where;
   const char* env = std::getenv(kTorchModelsEnvironmentVariable);
-  if (search.explicit_file.empty() && search.models_dir.empty() && env && *env &&
-      std::filesystem::is_directory(env)) {
+  if (env && *env && std::filesystem::is_directory(env)) {
     ModelSearch torch_dir;
     torch_dir.models_dir = env;
     torch_dir.models_dir_from = std::string("$") + kTorchModelsEnvironmentVariable;
