@@ -227,16 +227,16 @@ TEST(SuperPointTorch, ExportedFilesAreFoundThroughTheEnvironment) {
   EXPECT_NE(chosen.description.find(int8_pt), std::string::npos) << chosen.description;
   EXPECT_NE(chosen.description.find("2 thread(s)"), std::string::npos) << chosen.description;
   HGI_REQUIRE_MODEL(onnx, kSuperPointModelFile);
-  // A models folder that holds the ONNX files but not the derived TorchScript ones (--models
+  // A models folder that holds the ONNX file but not the derived TorchScript ones (as --models
   // ../shared/models) does not hide $HGI_TORCH_MODELS.
-  if (!fs::exists(fs::path(onnx).parent_path() / kSuperPointTorchInt8File)) {
-    ModelOptions onnx_folder;
-    onnx_folder.models_dir = fs::path(onnx).parent_path().string();
-    const auto beside = CreateGeometricExtractor(settings, onnx_folder);
-    EXPECT_EQ(beside.backend->name(), "superpoint-torch-int8");
-    EXPECT_NE(beside.description.find(kTorchModelsEnvironmentVariable), std::string::npos)
-        << beside.description;
-  }
+  testing::TempDir onnx_only;
+  fs::create_symlink(onnx, onnx_only.path() / kSuperPointModelFile);
+  ModelOptions onnx_folder;
+  onnx_folder.models_dir = onnx_only.path().string();
+  const auto beside = CreateGeometricExtractor(settings, onnx_folder);
+  EXPECT_EQ(beside.backend->name(), "superpoint-torch-int8");
+  EXPECT_NE(beside.description.find(kTorchModelsEnvironmentVariable), std::string::npos)
+      << beside.description;
   // An ONNX file named directly asks for OpenCV dnn.
   ModelOptions named;
   named.superpoint_model = onnx;
