@@ -23,6 +23,11 @@ def row(label, runs, rule):
         for key in ("precision", "recall"):
             cells.append(f"{100 * sum(r[m][rule]['at_threshold'][key] for r in runs) / len(runs):.1f}")
     cells.append(f"{100 * sum(r['hgi'][rule]['max_recall_at_100_precision'] for r in runs) / len(runs):.1f}")
+    same = [r["hgi"][rule].get("same_direction") for r in runs]
+    if all(same):  # the columns of table.md when the ground truth knew viewing directions
+        positives = sum(s["positives"] for s in same)
+        cells.append(f"{positives} ({100 * positives / max(1, int(cells[1])):.1f}%)")
+        cells.append(f"{100 * sum(s['recall'] for s in same) / len(same):.1f}")
     return "| " + " | ".join(cells) + " |"
 
 

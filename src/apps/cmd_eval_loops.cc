@@ -49,6 +49,10 @@ void PrintEvaluation(const std::string& name, const eval::LoopEvaluation& ev) {
   if (ev.max_recall_at_full_precision > 0)
     std::printf(" (threshold %.6g)", ev.threshold_at_max_recall);
   std::printf("\n");
+  if (const auto& same = ev.same_direction)
+    std::printf(
+        "  loop queries seen the same way (within %g deg) %zu of %zu: recall over them %.4f\n",
+        same->max_angle_deg, same->positives, p.positives, same->recall);
 }
 
 std::string TravelLabel(const eval::LoopRule& rule) {
@@ -110,14 +114,18 @@ void RunLoopGt(const LoopInputs& in) {
   const eval::QuerySelection selection = eval::ParseQuerySelection(in.queries);
   const eval::LoopGroundTruth gt(poses, in.rule);
   const std::vector<std::size_t> queries = eval::SelectQueries(selection, gt.size(), {});
-  std::size_t with_loop = 0;
-  for (std::size_t q : queries) with_loop += gt.HasLoop(q);
+  std::size_t with_loop = 0, same_way = 0;
+  for (std::size_t q : queries) {
+    with_loop += gt.HasLoop(q);
+    same_way += gt.HasSameDirectionLoop(q);
+  }
   if (!in.json_path.empty())
     report::WriteJson(in.json_path, {{"frames", gt.size()},
                                      {"rule", report::ToJson(in.rule)},
                                      {"queries", in.queries},
                                      {"evaluated_queries", queries.size()},
-                                     {"queries_with_loop", with_loop}});
+                                     {"queries_with_loop", with_loop},
+                                     {"queries_with_same_direction_loop", same_way}});
   if (in.count_only) {
     std::cout << with_loop << '\n';
     return;
@@ -127,6 +135,8 @@ void RunLoopGt(const LoopInputs& in) {
   std::printf("rule: %s\n", in.rule.Describe().c_str());
   std::printf("query frames with a loop: %zu of %zu (%s)\n", with_loop, queries.size(),
               selection.Describe().c_str());
+  std::printf("  of them with a revisit seen the same way (within %g deg): %zu\n",
+              in.rule.same_direction_deg, same_way);
 }
 
 }  // namespace

@@ -192,6 +192,14 @@ std::string MarkdownTable(const std::string& sequence, const std::vector<ModeEva
     separator += " --- |";
     std::snprintf(buf, sizeof(buf), " %.1f |", 100 * rule(e).max_recall_at_full_precision);
     row += buf;
+    // How much of the recall a view-matching detector can reach (revisits seen the same way).
+    if (const auto& same = rule(e).same_direction) {
+      header += " loop queries seen the same way | hgi R over them |";
+      separator += " --- | --- |";
+      std::snprintf(buf, sizeof(buf), " %zu (%.1f%%) | %.1f |", same->positives,
+                    100 * same->reachable, 100 * same->recall);
+      row += buf;
+    }
   }
   return header + "\n" + separator + "\n" + row + "\n";
 }

@@ -133,6 +133,8 @@ TEST_F(EvalCli, LoopsAndLoopGroundTruth) {
   EXPECT_EQ(std::stoul(out), positives) << out;
   out = Run("eval loop-gt " + poses + " --min-travel 0 --radius 2 --queries stride:2", 0);
   EXPECT_NE(out.find("query frames with a loop: 101 of 200"), std::string::npos) << out;
+  // The second lap faces the way the first did.
+  EXPECT_NE(out.find("seen the same way (within 90 deg): 101"), std::string::npos) << out;
 
   const std::string det = dir_.file("det.csv");
   std::ofstream(det)
@@ -146,6 +148,9 @@ TEST_F(EvalCli, LoopsAndLoopGroundTruth) {
   const nlohmann::json j = nlohmann::json::parse(in);
   EXPECT_EQ(j["travel_rule"]["at_threshold"]["true_positives"], 2);
   EXPECT_DOUBLE_EQ(j["travel_rule"]["max_recall_at_100_precision"].get<double>(), 1.0 / positives);
+  EXPECT_EQ(j["travel_rule"]["same_direction"]["positives"], positives);
+  EXPECT_EQ(j["travel_rule"]["same_direction"]["true_positives"], 2);
+  EXPECT_DOUBLE_EQ(j["travel_rule"]["same_direction"]["reachable_recall"].get<double>(), 1.0);
   EXPECT_GT(std::filesystem::file_size(png), 1000u);
 
   out = Run("eval loops " + det + " " + poses + " --queries listed", 0);

@@ -135,6 +135,19 @@ LoopEvaluation EvaluateLoops(const std::vector<LoopDetection>& detections,
   ev.queries_with_candidate = candidates.size();
 
   ev.at_threshold = Measure(candidates, positives, threshold);
+  if (ground_truth.HasDirections()) {
+    SameDirectionRecall same;
+    same.max_angle_deg = ev.rule.same_direction_deg;
+    for (std::size_t q : queries) same.positives += ground_truth.HasSameDirectionLoop(q);
+    for (const auto& [query, d] : best)
+      if (d->score >= threshold &&
+          ground_truth.HasSameDirectionLoop(static_cast<std::size_t>(query)) &&
+          ground_truth.IsLoopPair(query, d->match))
+        ++same.true_positives;
+    same.recall = same.positives ? static_cast<double>(same.true_positives) / same.positives : 0.0;
+    same.reachable = positives ? static_cast<double>(same.positives) / positives : 0.0;
+    ev.same_direction = same;
+  }
 
   std::vector<double> scores;
   for (const auto& c : candidates) scores.push_back(c.score);

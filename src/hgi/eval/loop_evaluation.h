@@ -8,6 +8,7 @@
 // convention at the top of a PR curve).
 
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -45,6 +46,16 @@ struct PrecisionRecall {
   double f1 = 0;
 };
 
+/// Recall over the loop queries whose revisit is seen the same way (LoopGroundTruth), at the
+/// threshold: the part of the recall a view-matching detector can reach at all.
+struct SameDirectionRecall {
+  double max_angle_deg = 0;        ///< the rule's same-direction angle
+  std::size_t positives = 0;       ///< evaluated loop queries with a same-direction revisit
+  std::size_t true_positives = 0;  ///< of those, accepted and true
+  double recall = 0;               ///< true_positives / positives
+  double reachable = 0;            ///< positives / all loop queries: the recall ceiling
+};
+
 struct LoopEvaluation {
   LoopRule rule;
   std::size_t queries = 0;  ///< evaluated query frames
@@ -55,6 +66,8 @@ struct LoopEvaluation {
   std::vector<PrecisionRecall> curve;  ///< one point per distinct score, highest first
   double max_recall_at_full_precision = 0;
   double threshold_at_max_recall = 0;  ///< lowest threshold reaching it (if recall > 0)
+  /// Present when the ground truth knows viewing directions (built from poses).
+  std::optional<SameDirectionRecall> same_direction;
 };
 
 /// Throws InputError when a detection names a frame outside the ground truth.

@@ -1,5 +1,6 @@
 #include "hgi/eval/loop_evaluation.h"
 
+#include <cmath>
 #include <fstream>
 
 #include <gtest/gtest.h>
@@ -52,6 +53,50 @@ TEST(LoopEvaluation, CountsTruePositivesFalsePositivesAndRecall) {
   EXPECT_EQ(ev.curve.front().false_positives, 1u);
   EXPECT_DOUBLE_EQ(ev.max_recall_at_full_precision, 0.0);
   EXPECT_EQ(ev.curve.back().true_positives, 3u);
+}
+
+// Out along +x (frames 0..99), back along -x (100..199), out along +x again (200..299), the
+// camera facing the way it drives.
+io::Trajectory OutBackOut() {
+  io::Trajectory t;
+  const auto add = [&](double x, double yaw) {
+    t.poses.push_back(
+        {static_cast<double>(t.poses.size()),
+         geometry::SE3(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitY()).toRotationMatrix(),
+                       Eigen::Vector3d(x, 0, 0))});
+  };
+  const double plus_x = M_PI / 2, minus_x = -M_PI / 2;  // optical axis z turned onto +x / -x
+  for (int i = 0; i < 100; ++i) add(i, plus_x);
+  for (int i = 100; i < 200; ++i) add(199 - i, minus_x);
+  for (int i = 200; i < 300; ++i) add(i - 200, plus_x);
+  return t;
+}
+
+TEST(LoopEvaluation, RecallOverRevisitsSeenTheSameWay) {
+  const LoopGroundTruth gt(OutBackOut(), LoopRule{});
+  const std::size_t positives = gt.CountLoopQueries();
+  // Every frame of the third leg revisits the first leg the same way; part of the second leg
+  // revisits the first from the other side.
+  ASSERT_GT(positives, 100u);
+  const std::vector<LoopDetection> detections = {
+      {150, 49, 0.9, 2},  // true, but driven the other way
+      {250, 50, 0.8, 3},  // true, the same way
+      {260, 60, 0.7, 4},  // true, the same way
+      {270, 10, 0.9, 5},  // false
+      {280, 80, 0.1, 6},  // true, the same way, below the threshold
+  };
+  const LoopEvaluation ev = EvaluateLoops(detections, gt, QuerySelection{}, 0.5);
+  EXPECT_EQ(ev.at_threshold.true_positives, 3u);
+  ASSERT_TRUE(ev.same_direction.has_value());
+  EXPECT_EQ(ev.same_direction->positives, 100u);
+  EXPECT_EQ(ev.same_direction->true_positives, 2u);
+  EXPECT_DOUBLE_EQ(ev.same_direction->recall, 2.0 / 100.0);
+  EXPECT_DOUBLE_EQ(ev.same_direction->reachable, 100.0 / static_cast<double>(positives));
+  // Bare positions: the same loops, no split.
+  const LoopEvaluation bare = EvaluateLoops(
+      detections, LoopGroundTruth(OutBackOut().positions(), LoopRule{}), QuerySelection{}, 0.5);
+  EXPECT_EQ(bare.at_threshold.true_positives, 3u);
+  EXPECT_FALSE(bare.same_direction.has_value());
 }
 
 TEST(LoopEvaluation, MaxRecallAtFullPrecisionAndGapOnlyRule) {

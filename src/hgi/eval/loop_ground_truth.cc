@@ -1,7 +1,9 @@
 #include "hgi/eval/loop_ground_truth.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <sstream>
 #include <unordered_map>
 
@@ -33,17 +35,24 @@ class PointGrid {
 
   void Insert(std::size_t id) { cells_[Key(Cell((*points_)[id]))].push_back(id); }
 
-  bool AnyWithin(const Eigen::Vector3d& p, double radius) const {
+  /// Calls visit(id) for the points within `radius` of p until it returns false; whether any
+  /// was visited.
+  template <typename Visit>
+  bool VisitWithin(const Eigen::Vector3d& p, double radius, Visit visit) const {
     const Eigen::Vector3i c = Cell(p);
+    bool any = false;
     for (int dx = -1; dx <= 1; ++dx)
       for (int dy = -1; dy <= 1; ++dy)
         for (int dz = -1; dz <= 1; ++dz) {
           const auto it = cells_.find(Key(c + Eigen::Vector3i(dx, dy, dz)));
           if (it == cells_.end()) continue;
-          for (std::size_t id : it->second)
-            if (((*points_)[id] - p).norm() <= radius) return true;
+          for (std::size_t id : it->second) {
+            if (((*points_)[id] - p).norm() > radius) continue;
+            any = true;
+            if (!visit(id)) return true;
+          }
         }
-    return false;
+    return any;
   }
 
  private:
@@ -64,18 +73,45 @@ class PointGrid {
 }  // namespace
 
 LoopGroundTruth::LoopGroundTruth(std::vector<Eigen::Vector3d> positions, const LoopRule& rule)
-    : positions_(std::move(positions)), rule_(rule) {
+    : LoopGroundTruth(std::move(positions), {}, rule) {}
+
+LoopGroundTruth::LoopGroundTruth(std::vector<Eigen::Vector3d> positions,
+                                 std::vector<Eigen::Vector3d> directions, const LoopRule& rule)
+    : positions_(std::move(positions)), directions_(std::move(directions)), rule_(rule) {
   if (!(rule_.radius > 0)) throw InputError("", "loop radius must be positive");
   if (rule_.min_gap < 0) throw InputError("", "loop minimum frame gap must not be negative");
   if (rule_.min_travel < 0) throw InputError("", "loop minimum travel must not be negative");
+  if (!(rule_.same_direction_deg >= 0 && rule_.same_direction_deg <= 180))
+    throw InputError("", "same-direction angle must be within [0, 180] degrees");
   path_.assign(positions_.size(), 0.0);
   for (std::size_t i = 1; i < positions_.size(); ++i)
     path_[i] = path_[i - 1] + (positions_[i] - positions_[i - 1]).norm();
   MarkQueriesWithLoop();
 }
 
+namespace {
+
+std::vector<Eigen::Vector3d> ViewingDirections(const io::Trajectory& poses) {
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(poses.size());
+  for (const auto& p : poses.poses) out.push_back(p.pose.rotation() * Eigen::Vector3d::UnitZ());
+  return out;
+}
+
+}  // namespace
+
 LoopGroundTruth::LoopGroundTruth(const io::Trajectory& poses, const LoopRule& rule)
-    : LoopGroundTruth(poses.positions(), rule) {}
+    : LoopGroundTruth(poses.positions(), ViewingDirections(poses), rule) {}
+
+std::optional<double> LoopGroundTruth::RevisitAngleDeg(std::size_t query) const {
+  if (directions_.empty() || !has_loop_.at(query)) return std::nullopt;
+  return revisit_angle_deg_.at(query);
+}
+
+bool LoopGroundTruth::HasSameDirectionLoop(std::size_t query) const {
+  const auto angle = RevisitAngleDeg(query);
+  return angle && *angle <= rule_.same_direction_deg;
+}
 
 bool LoopGroundTruth::IsLoopPair(long query, long match) const {
   const long n = static_cast<long>(positions_.size());
@@ -91,6 +127,8 @@ void LoopGroundTruth::MarkQueriesWithLoop() {
   // condition both hold for all smaller j, and last(i) never decreases. So frames are inserted
   // into the grid once, as they become allowed, and each query is one radius search.
   has_loop_.assign(positions_.size(), false);
+  revisit_angle_deg_.assign(directions_.empty() ? 0 : positions_.size(),
+                            std::numeric_limits<double>::quiet_NaN());
   PointGrid grid(rule_.radius, &positions_);
   std::size_t inserted = 0;
   for (std::size_t i = 0; i < positions_.size(); ++i) {
@@ -99,7 +137,18 @@ void LoopGroundTruth::MarkQueriesWithLoop() {
       grid.Insert(inserted);
       ++inserted;
     }
-    has_loop_[i] = grid.AnyWithin(positions_[i], rule_.radius);
+    if (directions_.empty()) {
+      has_loop_[i] =
+          grid.VisitWithin(positions_[i], rule_.radius, [](std::size_t) { return false; });
+      continue;
+    }
+    double best_cos = -1;  // the revisit seen most nearly the same way
+    has_loop_[i] = grid.VisitWithin(positions_[i], rule_.radius, [&](std::size_t j) {
+      best_cos = std::max(best_cos, directions_[i].dot(directions_[j]));
+      return true;
+    });
+    if (has_loop_[i])
+      revisit_angle_deg_[i] = std::acos(std::clamp(best_cos, -1.0, 1.0)) * 180.0 / M_PI;
   }
 }
 

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "hgi/util/error.h"
 #include "test_data.h"
 
 namespace hgi::eval {
@@ -112,6 +113,54 @@ TEST(LoopGroundTruth, GridSearchAgreesWithBruteForce) {
   }
 }
 
+// Poses along `positions` with the camera's optical axis (z) along the direction of travel in
+// the x-z plane, as a forward car camera.
+io::Trajectory ForwardCamera(const std::vector<Eigen::Vector3d>& positions) {
+  io::Trajectory t;
+  for (std::size_t i = 0; i < positions.size(); ++i) {
+    const Eigen::Vector3d d = positions[std::min(i + 1, positions.size() - 1)] -
+                              positions[i == positions.size() - 1 ? i - 1 : i];
+    const double yaw = std::atan2(d.x(), d.z());
+    t.poses.push_back(
+        {static_cast<double>(i),
+         geometry::SE3(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitY()).toRotationMatrix(),
+                       positions[i])});
+  }
+  return t;
+}
+
+TEST(LoopGroundTruth, RevisitsDrivenBackAreSeenTheOtherWay) {
+  // Out 40 m along x and back at 0.2 m/frame: the way back revisits the way out, facing it.
+  std::vector<Eigen::Vector3d> p;
+  for (int k = 0; k <= 200; ++k) p.emplace_back(0.2 * k, 0, 0);
+  for (int k = 199; k >= 0; --k) p.emplace_back(0.2 * k, 0, 0);
+  const LoopGroundTruth back(ForwardCamera(p), LoopRule{});
+  const std::size_t last = p.size() - 1;
+  ASSERT_TRUE(back.HasDirections());
+  ASSERT_TRUE(back.HasLoop(last));
+  EXPECT_NEAR(*back.RevisitAngleDeg(last), 180.0, 1e-6);
+  EXPECT_FALSE(back.HasSameDirectionLoop(last));
+  EXPECT_FALSE(back.RevisitAngleDeg(10).has_value());  // no loop there
+  // Bare positions know no directions: no split.
+  const LoopGroundTruth bare(p, LoopRule{});
+  EXPECT_FALSE(bare.HasDirections());
+  EXPECT_FALSE(bare.RevisitAngleDeg(last).has_value());
+  EXPECT_EQ(bare.CountLoopQueries(), back.CountLoopQueries());
+
+  // Twice around a square: the second lap drives every side the way the first did.
+  std::vector<Eigen::Vector3d> laps = Square(100, 1.0);
+  const std::vector<Eigen::Vector3d> lap = Square(100, 1.0);
+  laps.insert(laps.end(), lap.begin() + 1, lap.end());
+  const LoopGroundTruth twice(ForwardCamera(laps), LoopRule{});
+  const std::size_t mid_first_side = 400 + 50;  // frame 50 of the second lap
+  ASSERT_TRUE(twice.HasLoop(mid_first_side));
+  EXPECT_NEAR(*twice.RevisitAngleDeg(mid_first_side), 0.0, 1e-6);
+  EXPECT_TRUE(twice.HasSameDirectionLoop(mid_first_side));
+  LoopRule bad;
+  bad.same_direction_deg = 181;
+  EXPECT_THROW(LoopGroundTruth(ForwardCamera(laps), bad), InputError);
+}
+
 // The published KITTI ground-truth matrices (6 m, more than 50 frames, 30 m travelled).
 void ExpectKittiCount(const std::string& sequence, std::size_t expected) {
   const auto path = testing::SharedData("kitti/poses/" + sequence + ".txt");
@@ -123,6 +172,20 @@ void ExpectKittiCount(const std::string& sequence, std::size_t expected) {
 TEST(LoopGroundTruthKitti, Sequence00Has819LoopQueries) { ExpectKittiCount("00", 819); }
 TEST(LoopGroundTruthKitti, Sequence05Has459LoopQueries) { ExpectKittiCount("05", 459); }
 TEST(LoopGroundTruthKitti, Sequence06Has271LoopQueries) { ExpectKittiCount("06", 271); }
+
+// KITTI 08 revisits its streets driving the other way; 06 drives its loop the same way twice.
+TEST(LoopGroundTruthKitti, Sequence08IsRevisitedTheOtherWayAnd06TheSameWay) {
+  const auto p08 = testing::SharedData("kitti/poses/08.txt");
+  const auto p06 = testing::SharedData("kitti/poses/06.txt");
+  if (!p08 || !p06) GTEST_SKIP() << "shared data 'kitti/poses' not found (set HGI_DATA)";
+  const auto same_share = [](const LoopGroundTruth& gt) {
+    std::size_t same = 0;
+    for (std::size_t i = 0; i < gt.size(); ++i) same += gt.HasSameDirectionLoop(i);
+    return static_cast<double>(same) / static_cast<double>(gt.CountLoopQueries());
+  };
+  EXPECT_LT(same_share(LoopGroundTruth(io::ReadKittiPoses(*p08), LoopRule{})), 0.1);
+  EXPECT_EQ(same_share(LoopGroundTruth(io::ReadKittiPoses(*p06), LoopRule{})), 1.0);
+}
 
 }  // namespace
 }  // namespace hgi::eval

@@ -161,6 +161,11 @@ TEST_F(LoopsCommand, WritesDetectionsAndEvaluatesThemAgainstGroundTruth) {
   EXPECT_EQ(FirstLine(out / "timing.csv").rfind("frame,", 0), 0u);
   EXPECT_TRUE(fs::file_size(out / "pr_curves.png") > 1000);
   EXPECT_NE(ReadAll(out / "table.md").find("| hgi P | hgi R |"), std::string::npos);
+  // The built-in loop drives its second lap the way the first went: every loop query is seen
+  // the same way.
+  EXPECT_NE(ReadAll(out / "table.md").find("loop queries seen the same way | hgi R over them |"),
+            std::string::npos);
+  EXPECT_NE(ReadAll(out / "table.md").find("(100.0%)"), std::string::npos);
 
   // Every HGI frame is a query (frames 1, 4, 7, ...).
   const io::Trajectory poses = io::ReadTrajectory((dir_->path() / "loop" / "poses" / "00.txt").string());

@@ -38,7 +38,8 @@ nlohmann::json ToJson(const eval::RpeResult& r) {
 nlohmann::json ToJson(const eval::LoopRule& rule) {
   return {{"radius_m", rule.radius},
           {"min_gap_frames", rule.min_gap},
-          {"min_travel_m", rule.min_travel}};
+          {"min_travel_m", rule.min_travel},
+          {"same_direction_deg", rule.same_direction_deg}};
 }
 
 nlohmann::json ToJson(const eval::PrecisionRecall& pr) {
@@ -54,6 +55,13 @@ nlohmann::json ToJson(const eval::PrecisionRecall& pr) {
 nlohmann::json ToJson(const eval::LoopEvaluation& ev) {
   nlohmann::json curve = nlohmann::json::array();
   for (const auto& p : ev.curve) curve.push_back(ToJson(p));
+  nlohmann::json same_direction;  // null when the ground truth had no viewing directions
+  if (ev.same_direction)
+    same_direction = {{"max_angle_deg", ev.same_direction->max_angle_deg},
+                      {"positives", ev.same_direction->positives},
+                      {"true_positives", ev.same_direction->true_positives},
+                      {"recall", ev.same_direction->recall},
+                      {"reachable_recall", ev.same_direction->reachable}};
   return {{"rule", ToJson(ev.rule)},
           {"queries", ev.queries},
           {"queries_with_candidate", ev.queries_with_candidate},
@@ -61,6 +69,7 @@ nlohmann::json ToJson(const eval::LoopEvaluation& ev) {
           {"at_threshold", ToJson(ev.at_threshold)},
           {"max_recall_at_100_precision", ev.max_recall_at_full_precision},
           {"threshold_at_max_recall", ev.threshold_at_max_recall},
+          {"same_direction", same_direction},
           {"pr_curve", curve}};
 }
 
