@@ -95,8 +95,23 @@ void LoopSettings::setConsistency(const ConsistencySettings& consistency) {
   hgi.consistency = consistency;
 }
 
-LoopSettings LoopSettings::FromSettings(const io::Settings& s) {
+LoopSettings LoopSettings::Unverified() {
   LoopSettings o;
+  VerificationSettings v = o.verification();
+  v.enabled = false;
+  o.setVerification(v);
+  o.hgi.fusion.threshold = kUnverifiedHgiThreshold;
+  o.geometric.threshold = kUnverifiedSingleModelThreshold;
+  o.salient.threshold = kUnverifiedSingleModelThreshold;
+  return o;
+}
+
+LoopSettings LoopSettings::FromSettings(const io::Settings& s) {
+  return FromSettings(s, LoopSettings());
+}
+
+LoopSettings LoopSettings::FromSettings(const io::Settings& s, LoopSettings base) {
+  LoopSettings o = std::move(base);
   o.setTemporalWindow(static_cast<std::size_t>(
       s.getInt("Loop.temporalWindow", static_cast<int>(o.hgi.gating.temporal_window))));
   o.setSkipClosed(s.getBool("Loop.skipClosed", o.hgi.gating.skip_closed));

@@ -85,6 +85,12 @@ struct LoopSettings {
   /// Loop.salient.threshold, Loop.orb.threshold, Loop.orb.storageThreshold,
   /// Loop.orb.consistency.
   static LoopSettings FromSettings(const io::Settings& settings);
+  /// The same keys read over `base` instead of the defaults.
+  static LoopSettings FromSettings(const io::Settings& settings, LoopSettings base);
+  /// The defaults without the detector's own geometric verification, with the thresholds
+  /// chosen for that (kUnverifiedHgiThreshold, kUnverifiedSingleModelThreshold): the HGI
+  /// thread of SLAM when loop closing alone verifies (HGI.thread.verify: 0).
+  static LoopSettings Unverified();
   /// Throws InputError naming `origin` for values out of range.
   void validate(const std::string& origin) const;
 

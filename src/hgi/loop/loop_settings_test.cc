@@ -33,6 +33,29 @@ TEST(LoopSettings, OrbOnlyInliersAreReadAndChecked) {
   EXPECT_NO_THROW(low.validate("off.yaml"));
 }
 
+TEST(LoopSettings, UnverifiedDefaultsTakeTheirOwnThresholdsAndTheFileStillWins) {
+  const LoopSettings unverified = LoopSettings::Unverified();
+  for (const VerificationSettings* v :
+       {&unverified.hgi.verification, &unverified.geometric.verification,
+        &unverified.salient.verification, &unverified.orb.verification})
+    EXPECT_FALSE(v->enabled);
+  EXPECT_DOUBLE_EQ(unverified.hgi.fusion.threshold, LoopSettings::kUnverifiedHgiThreshold);
+  EXPECT_DOUBLE_EQ(unverified.geometric.threshold, LoopSettings::kUnverifiedSingleModelThreshold);
+  EXPECT_DOUBLE_EQ(unverified.salient.threshold, LoopSettings::kUnverifiedSingleModelThreshold);
+  // Everything else stays the verified defaults' (consistency, gating).
+  EXPECT_EQ(unverified.consistency().queries, LoopSettings::kConsistencyQueries);
+  EXPECT_EQ(unverified.hgi.gating.temporal_window, LoopSettings::kTemporalWindow);
+  // Keys in the file are read over the base.
+  const LoopSettings read = LoopSettings::FromSettings(
+      io::Settings::FromString("%YAML:1.0\nLoop.hgi.threshold: 0.7\n", "t.yaml"), unverified);
+  EXPECT_DOUBLE_EQ(read.hgi.fusion.threshold, 0.7);
+  EXPECT_FALSE(read.verification().enabled);
+  const LoopSettings on = LoopSettings::FromSettings(
+      io::Settings::FromString("%YAML:1.0\nLoop.verify: 1\n", "v.yaml"), unverified);
+  EXPECT_TRUE(on.verification().enabled);
+  EXPECT_DOUBLE_EQ(on.hgi.fusion.threshold, LoopSettings::kUnverifiedHgiThreshold);
+}
+
 TEST(LoopSettings, GeometricRatioIsReadAndChecked) {
   EXPECT_EQ(LoopSettings().verification().geometric_ratio, LoopSettings::kVerificationGeometricRatio);
   const LoopSettings read = LoopSettings::FromSettings(

@@ -272,6 +272,13 @@ TEST(HgiLoopSource, EveryKeyFrameIsASetting) {
                   .source.every_keyframe);
 }
 
+TEST(HgiLoopThread, ItsOwnVerificationIsASetting) {
+  EXPECT_TRUE(HgiSlamSettings::FromSettings(io::Settings::FromString("%YAML:1.0\n")).thread.verify);
+  EXPECT_FALSE(
+      HgiSlamSettings::FromSettings(io::Settings::FromString("%YAML:1.0\nHGI.thread.verify: 0\n"))
+          .thread.verify);
+}
+
 TEST(HgiLoopSource, AfterAMapResetDropsMatchesIntoTheOldMap) {
   // The source saw keyframes up to t = 4 s before the reset; a later match to a frame at
   // 2.1 s points into the old map (here still in the map, to show the horizon alone drops it),

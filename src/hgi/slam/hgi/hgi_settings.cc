@@ -12,6 +12,7 @@ HgiSlamSettings HgiSlamSettings::FromSettings(const io::Settings& s) {
   o.thread.nice_increment = s.getInt("HGI.thread.niceIncrement", o.thread.nice_increment);
   if (o.thread.nice_increment < 0 || o.thread.nice_increment > 19)
     throw InputError("HGI.thread.niceIncrement", "must be 0 to 19");
+  o.thread.verify = s.getBool("HGI.thread.verify", o.thread.verify);
   o.source.near_window_s = s.getDouble("HGI.source.nearWindow", o.source.near_window_s);
   o.source.match_window_s = s.getDouble("HGI.source.matchWindow", o.source.match_window_s);
   o.source.every_keyframe = s.getBool("HGI.source.everyKeyFrame", o.source.every_keyframe);

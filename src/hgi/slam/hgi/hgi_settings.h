@@ -18,6 +18,11 @@ struct HgiThreadSettings {
   /// mapping. Default 0: on the loaded 2-core machine 5 made the thread skip 977 of 1513
   /// KITTI 00 triples (602 at 0) and live tracking was lost about as often (docs/HGI_SLAM.md).
   int nice_increment = 0;
+  /// Whether the thread's detector runs its own 2D geometric verification before it hands a
+  /// match on (HGI.thread.verify). Off, it proposes the matches of the fused score and loop
+  /// closing alone verifies them, as in the paper's Fig. 2, with the thresholds chosen without
+  /// verification (loop::LoopSettings::Unverified; Loop.* keys in the file still win).
+  bool verify = true;
 };
 
 struct HgiSourceSettings {

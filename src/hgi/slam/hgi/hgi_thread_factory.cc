@@ -35,7 +35,8 @@ std::unique_ptr<HgiLoopThread> CreateHgiLoopThread(const HgiThreadOptions& o,
   else if (settings.getInt("HGI.SuperPoint.width", -1) < 0)
     hs.superpoint.width = loop::LoopSettings::kSuperPointWidth;
   hs.validate("--width");
-  const loop::LoopSettings detector_settings = loop::LoopSettings::FromSettings(settings);
+  const loop::LoopSettings detector_settings = loop::LoopSettings::FromSettings(
+      settings, thread.verify ? loop::LoopSettings() : loop::LoopSettings::Unverified());
   detector_settings.validate("settings");
   auto geometric = feature::CreateGeometricExtractor(hs, o.models);
   auto saliency = feature::CreateSaliencyModel(hs, o.models);
