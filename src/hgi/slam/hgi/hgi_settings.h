@@ -22,6 +22,11 @@ struct HgiThreadSettings {
   /// match on (HGI.thread.verify). Off, it proposes the matches of the fused score and loop
   /// closing alone verifies them, as in the paper's Fig. 2, with the thresholds chosen without
   /// verification (loop::LoopSettings::Unverified; Loop.* keys in the file still win).
+  /// Default on: off (with HGI.source.everyKeyFrame 1) it closed two more training revisits of
+  /// the KITTI 07 trajectory (k07s2043, k07s2020), but in the demo's world, with its small
+  /// vocabularies, it accepted 177 of 294 queries and loop closing took three loops 12-24 m
+  /// off the revisit; the threshold without verification belongs to one vocabulary, the
+  /// verification does not (docs/HGI_SLAM.md, "Session 14").
   bool verify = true;
 };
 
