@@ -18,7 +18,8 @@ MODES = ["orb", "geometric", "salient", "hgi"]
 
 
 def row(label, runs, rule):
-    cells = [label, str(sum(r["hgi"][rule]["at_threshold"]["positives"] for r in runs))]
+    loop_queries = sum(r["hgi"][rule]["at_threshold"]["positives"] for r in runs)
+    cells = [label, str(loop_queries)]
     for m in MODES:
         for key in ("precision", "recall"):
             cells.append(f"{100 * sum(r[m][rule]['at_threshold'][key] for r in runs) / len(runs):.1f}")
@@ -26,7 +27,7 @@ def row(label, runs, rule):
     same = [r["hgi"][rule].get("same_direction") for r in runs]
     if all(same):  # the columns of table.md when the ground truth knew viewing directions
         positives = sum(s["positives"] for s in same)
-        cells.append(f"{positives} ({100 * positives / max(1, int(cells[1])):.1f}%)")
+        cells.append(f"{positives} ({100 * positives / max(1, loop_queries):.1f}%)")
         cells.append(f"{100 * sum(s['recall'] for s in same) / len(same):.1f}")
     return "| " + " | ".join(cells) + " |"
 
