@@ -27,11 +27,13 @@
 #include "hgi/slam/hgi/hgi_loop_source.h"
 #include "hgi/slam/hgi/hgi_loop_thread.h"
 #include "hgi/slam/hgi/hgi_settings.h"
+#include "hgi/slam/hgi/hgi_thread_factory.h"
 #include "hgi/slam/place/bow_place_recognizer.h"
 #include "hgi/slam/system.h"
 #include "hgi/slam/testing/box_world.h"
 #include "hgi/slam/testing/frames_as_they_are.h"
 #include "hgi/slam/testing/small_loop.h"
+#include "hgi/util/error.h"
 
 namespace hgi::slam {
 namespace {
@@ -279,6 +281,32 @@ TEST(HgiLoopThread, ItsOwnVerificationIsASetting) {
           .thread.verify);
 }
 
+TEST(HgiLoopThread, DetectorSettingsAreLoopDetectionsWithTheFileOverThem) {
+  const auto empty = io::Settings::FromString("%YAML:1.0\n");
+  HgiThreadSettings thread;
+  // Verified (the default): loop detection's thresholds, verification and consistency.
+  auto o = ThreadDetectorSettings(empty, thread);
+  EXPECT_TRUE(o.verification().enabled);
+  EXPECT_DOUBLE_EQ(o.hgi.fusion.threshold, loop::LoopSettings::kHgiThreshold);
+  EXPECT_EQ(o.consistency().queries, loop::LoopSettings::kConsistencyQueries);
+  EXPECT_EQ(o.consistency().max_misses, loop::LoopSettings::kConsistencyMaxMisses);
+  // Unverified: the thresholds chosen without verification.
+  thread.verify = false;
+  o = ThreadDetectorSettings(empty, thread);
+  EXPECT_FALSE(o.verification().enabled);
+  EXPECT_DOUBLE_EQ(o.hgi.fusion.threshold, loop::LoopSettings::kUnverifiedHgiThreshold);
+  EXPECT_DOUBLE_EQ(o.geometric.threshold, loop::LoopSettings::kUnverifiedSingleModelThreshold);
+  // The file's Loop.* keys win over both.
+  const auto file =
+      io::Settings::FromString("%YAML:1.0\nLoop.consistency: 4\nLoop.hgi.threshold: 0.7\n");
+  o = ThreadDetectorSettings(file, thread);
+  EXPECT_EQ(o.consistency().queries, 4u);
+  EXPECT_DOUBLE_EQ(o.hgi.fusion.threshold, 0.7);
+  EXPECT_THROW(ThreadDetectorSettings(
+                   io::Settings::FromString("%YAML:1.0\nLoop.verify.candidates: 0\n"), thread),
+               InputError);
+}
+
 TEST(HgiLoopSource, AfterAMapResetDropsMatchesIntoTheOldMap) {
   // The source saw keyframes up to t = 4 s before the reset; a later match to a frame at
   // 2.1 s points into the old map (here still in the map, to show the horizon alone drops it),
@@ -388,7 +416,9 @@ HgiRun RunWithHgi(std::size_t frames) {
   bow.feature_levels_up = 1;  // as loop_closing_test.cc for the L 3 tree
   auto place = std::make_unique<BowPlaceRecognizer>(vocabularies.orb, bow);
   auto orb = std::make_unique<OrbLoopSource>(*place);
-  loop::LoopSettings loop_settings;
+  // The thread's detector defaults, as the factory builds them from an empty settings file.
+  loop::LoopSettings loop_settings =
+      ThreadDetectorSettings(io::Settings::FromString("%YAML:1.0\n"), HgiThreadSettings{});
   // The defaults' storage threshold is a similarity of the full-size vocabularies; the test's
   // small ones score higher and would store almost nothing. The rendered car never stops, so
   // every HGI frame is stored (the stationary guard is loop_detectors_test.cc's business).

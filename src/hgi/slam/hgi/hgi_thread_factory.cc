@@ -25,6 +25,14 @@ std::string VocabularyFile(const std::string& folder, const std::string& file, c
 
 }  // namespace
 
+loop::LoopSettings ThreadDetectorSettings(const io::Settings& settings,
+                                          const HgiThreadSettings& thread) {
+  loop::LoopSettings o = loop::LoopSettings::FromSettings(
+      settings, thread.verify ? loop::LoopSettings() : loop::LoopSettings::Unverified());
+  o.validate("settings");
+  return o;
+}
+
 std::unique_ptr<HgiLoopThread> CreateHgiLoopThread(const HgiThreadOptions& o,
                                                    const io::Settings& settings,
                                                    const HgiThreadSettings& thread,
@@ -35,9 +43,7 @@ std::unique_ptr<HgiLoopThread> CreateHgiLoopThread(const HgiThreadOptions& o,
   else if (settings.getInt("HGI.SuperPoint.width", -1) < 0)
     hs.superpoint.width = loop::LoopSettings::kSuperPointWidth;
   hs.validate("--width");
-  const loop::LoopSettings detector_settings = loop::LoopSettings::FromSettings(
-      settings, thread.verify ? loop::LoopSettings() : loop::LoopSettings::Unverified());
-  detector_settings.validate("settings");
+  const loop::LoopSettings detector_settings = ThreadDetectorSettings(settings, thread);
   auto geometric = feature::CreateGeometricExtractor(hs, o.models);
   auto saliency = feature::CreateSaliencyModel(hs, o.models);
   const bool sift = geometric.backend->name() == "sift";

@@ -10,6 +10,7 @@
 #include "hgi/feature/hgi_features.h"
 #include "hgi/io/settings.h"
 #include "hgi/loop/loop_detector.h"
+#include "hgi/loop/loop_settings.h"
 #include "hgi/slam/hgi/hgi_loop_thread.h"
 
 namespace hgi::slam {
@@ -21,6 +22,12 @@ struct HgiThreadOptions {
   feature::ModelOptions models;
   int width = -1;  ///< SuperPoint working width (-1: settings, else loop detection's default)
 };
+
+/// The thread's detector settings: loop detection's defaults (with HGI.thread.verify 0, those
+/// chosen without verification), then the file's Loop.* keys over them. Throws InputError for
+/// invalid values.
+loop::LoopSettings ThreadDetectorSettings(const io::Settings& settings,
+                                          const HgiThreadSettings& thread);
 
 /// `orb` is SLAM's ORB vocabulary (shared, not loaded twice; the HGI modes compute no ORB
 /// words). Throws InputError for a missing vocabulary or model, or invalid settings.
