@@ -23,6 +23,21 @@ std::optional<std::string> FromEnv(const char* var, const std::string& relative)
 std::optional<std::string> SharedData(const std::string& relative) { return FromEnv("HGI_DATA", relative); }
 std::optional<std::string> SharedModel(const std::string& relative) { return FromEnv("HGI_MODELS", relative); }
 
+ScopedEnv::ScopedEnv(const char* name, const std::string& value) : name_(name) {
+  if (const char* old = std::getenv(name)) old_ = old;
+  if (value.empty())
+    unsetenv(name);
+  else
+    setenv(name, value.c_str(), 1);
+}
+
+ScopedEnv::~ScopedEnv() {
+  if (old_)
+    setenv(name_, old_->c_str(), 1);
+  else
+    unsetenv(name_);
+}
+
 TempDir::TempDir() {
   static std::atomic<int> counter{0};
   std::random_device rd;

@@ -1,5 +1,6 @@
 #pragma once
-// Access to the shared data and models (never copied into the repo) and to scratch folders.
+// Access to the shared data and models (never copied into the repo), scratch folders and
+// environment variables set for one test.
 // Tests that need shared files call HGI_REQUIRE_DATA / HGI_REQUIRE_MODEL and skip with a
 // clear message when HGI_DATA / HGI_MODELS are unset or the file is absent.
 
@@ -27,6 +28,20 @@ class TempDir {
 
  private:
   std::filesystem::path path_;
+};
+
+/// Sets an environment variable (an empty value clears it) for one test, and restores it
+/// afterwards; child processes (RunHgiSlam) inherit it.
+class ScopedEnv {
+ public:
+  ScopedEnv(const char* name, const std::string& value);
+  ~ScopedEnv();
+  ScopedEnv(const ScopedEnv&) = delete;
+  ScopedEnv& operator=(const ScopedEnv&) = delete;
+
+ private:
+  const char* name_;
+  std::optional<std::string> old_;
 };
 
 /// Runs the hgi_slam executable with arguments; returns the exit code and fills stdout+stderr.

@@ -176,12 +176,7 @@ std::vector<loop::LoopWordsRecord> ComputeWords(const LoopsOptions& o, io::Frame
                                                 const io::Settings& settings, bool keep_features,
                                                 std::string* backends,
                                                 loop::LoopVocabularies* vocabularies_out) {
-  feature::HgiFeatureSettings hs = feature::HgiFeatureSettings::FromSettings(settings);
-  if (o.width >= 0)
-    hs.superpoint.width = o.width;
-  else if (settings.getInt("HGI.SuperPoint.width", -1) < 0)
-    hs.superpoint.width = loop::LoopSettings::kSuperPointWidth;
-  hs.validate("--width");
+  const feature::HgiFeatureSettings hs = loop::LoopFeatureSettings(settings, o.width);
   auto geometric = feature::CreateGeometricExtractor(hs, o.models);
   auto saliency = feature::CreateSaliencyModel(hs, o.models);
   // The saliency model for this image size now, so that the cache key names what runs.

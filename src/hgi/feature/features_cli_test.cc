@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "feature_test_data.h"
+#include "hgi/feature/superpoint_torch.h"
 #include "test_data.h"
 
 namespace hgi::feature {
@@ -17,6 +18,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using hgi::testing::RunHgiSlam;
+using hgi::testing::ScopedEnv;
 using hgi::testing::TempDir;
 
 nlohmann::json ReadJson(const std::string& path) {
@@ -43,8 +45,10 @@ TEST(FeaturesCommand, ModelFreeRunOnASequenceWritesOverlaysAndSummary) {
   TempDir dir;
   const std::string folder = WriteFolder(dir, 6);
   std::string output;
-  // --models pointing at an empty folder: both backends fall back, with warnings.
+  // --models pointing at an empty folder, and no TorchScript folder in the environment: both
+  // backends fall back, with warnings.
   fs::create_directories(dir.path() / "no_models");
+  const ScopedEnv no_torch_models(hgi::feature::kTorchModelsEnvironmentVariable, "");
   const int rc = RunHgiSlam("features " + folder + " --out " + dir.file("out") + " --models " +
                                 dir.file("no_models") + " --frame 1 --count 2",
                             &output);
@@ -75,6 +79,8 @@ TEST(FeaturesCommand, RealKittiFrameWithTheSharedModels) {
   HGI_REQUIRE_MODEL(models, "superpoint_v1.onnx");
   HGI_REQUIRE_MODEL(saliency, "attention_center_saliency.onnx");
   HGI_REQUIRE_DATA(frame, test_data::KittiFramePath(12));
+  // The ONNX engine is what this test checks; TorchScript files in the environment would win.
+  const ScopedEnv no_torch_models(hgi::feature::kTorchModelsEnvironmentVariable, "");
   TempDir dir;
   std::string output;
   const std::string models_dir = fs::path(models).parent_path().string();

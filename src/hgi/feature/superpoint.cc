@@ -13,8 +13,6 @@ namespace hgi::feature {
 namespace {
 
 const std::vector<cv::String> kOutputNames = {"semi", "desc"};
-// Side of the gray probe image used to check a model's outputs when it is loaded.
-constexpr int kProbeSide = 4 * kSuperPointCell;
 
 int RoundToCell(double v) {
   return std::max(kSuperPointCell,
@@ -60,21 +58,13 @@ SuperPointDnnExtractor::SuperPointDnnExtractor(const std::string& model_path,
   SuperPointTensors probe;
   try {
     QuietOpenCvLog quiet;
-    probe = infer(cv::Mat::zeros(kProbeSide, kProbeSide, CV_8U));
+    probe = infer(cv::Mat::zeros(kSuperPointProbeSide, kSuperPointProbeSide, CV_8U));
   } catch (const cv::Exception& e) {
     throw InputError(path_,
                      "not a SuperPoint model (needs input [1,1,H,W] and outputs semi, desc): " +
                          std::string(e.err));
   }
-  const int cells = kProbeSide / kSuperPointCell;
-  const auto has_shape = [&](const cv::Mat& m, int channels) {
-    return m.dims == 4 && m.size[0] == 1 && (channels == 0 || m.size[1] == channels) &&
-           m.size[2] == cells && m.size[3] == cells;
-  };
-  if (!has_shape(probe.semi, kSuperPointSemiChannels) || !has_shape(probe.desc, 0))
-    throw InputError(path_,
-                     "not a SuperPoint model: expected semi [1,65,H/8,W/8] and desc [1,D,H/8,W/8]");
-  descriptor_size_ = probe.desc.size[1];
+  descriptor_size_ = SuperPointProbeDescriptorSize(probe, path_);
 }
 
 SuperPointTensors SuperPointDnnExtractor::infer(const cv::Mat& gray_working) {

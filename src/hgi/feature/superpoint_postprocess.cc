@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numeric>
 
+#include "hgi/util/error.h"
+
 namespace hgi::feature {
 
 namespace {
@@ -24,6 +26,18 @@ struct Candidate {
 };
 
 }  // namespace
+
+int SuperPointProbeDescriptorSize(const SuperPointTensors& probe, const std::string& path) {
+  const int cells = kSuperPointProbeSide / kSuperPointCell;
+  const auto has_shape = [&](const cv::Mat& m, int channels) {
+    return m.dims == 4 && m.size[0] == 1 && (channels == 0 || m.size[1] == channels) &&
+           m.size[2] == cells && m.size[3] == cells;
+  };
+  if (!has_shape(probe.semi, kSuperPointSemiChannels) || !has_shape(probe.desc, 0))
+    throw InputError(path,
+                     "not a SuperPoint model: expected semi [1,65,H/8,W/8] and desc [1,D,H/8,W/8]");
+  return probe.desc.size[1];
+}
 
 cv::Mat SuperPointHeatmap(const cv::Mat& semi) {
   CheckBlob(semi, kSuperPointSemiChannels, "semi");

@@ -5,6 +5,7 @@
 // border removal, top-K, then bilinear descriptor sampling with L2 normalisation.
 // Reference: DeTone et al., "SuperPoint", CVPRW 2018, and Magic Leap's SuperPointFrontend.
 
+#include <string>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -31,6 +32,13 @@ struct SuperPointPostprocessSettings {
 inline constexpr int kSuperPointCell = 8;
 /// Channels of `semi`: 64 cell positions plus the "no keypoint" dustbin.
 inline constexpr int kSuperPointSemiChannels = kSuperPointCell * kSuperPointCell + 1;
+
+/// Side of the blank gray image a backend runs a model file on when it loads it (4 cells).
+inline constexpr int kSuperPointProbeSide = 4 * kSuperPointCell;
+
+/// The descriptor size D of a model's outputs on the probe image. Throws InputError naming
+/// `path` unless semi is [1,65,4,4] and desc [1,D,4,4].
+int SuperPointProbeDescriptorSize(const SuperPointTensors& probe, const std::string& path);
 
 /// Softmax over the 65 channels, dustbin dropped, depth-to-space: an (8Hc)x(8Wc) CV_32F map
 /// of keypoint probabilities.

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "hgi/feature/superpoint_postprocess.h"
+#include "hgi/util/error.h"
 
 namespace hgi::feature {
 namespace {
@@ -23,6 +24,21 @@ cv::Mat EmptySemi(int hc = kCells, int wc = kCells) {
 void Peak(cv::Mat& semi, int x, int y, float logit) {
   const int channel = (y % kSuperPointCell) * kSuperPointCell + x % kSuperPointCell;
   semi.at<float>(cv::Vec4i(0, channel, y / kSuperPointCell, x / kSuperPointCell)) = logit;
+}
+
+TEST(SuperPointPostprocess, ProbeOutputsGiveTheDescriptorSizeOrAClearError) {
+  static_assert(kSuperPointProbeSide / kSuperPointCell == kCells);
+  const int desc_size[] = {1, 128, kCells, kCells};
+  const cv::Mat desc(4, desc_size, CV_32F, cv::Scalar(0));
+  EXPECT_EQ(SuperPointProbeDescriptorSize({EmptySemi(), desc}, "m.onnx"), 128);
+  // semi with a wrong cell grid, desc missing.
+  EXPECT_THROW(SuperPointProbeDescriptorSize({EmptySemi(kCells, kCells + 1), desc}, "m.onnx"),
+               InputError);
+  EXPECT_THROW(SuperPointProbeDescriptorSize({EmptySemi(), cv::Mat()}, "m.onnx"), InputError);
+  const int semi_size[] = {1, kSuperPointSemiChannels - 1, kCells, kCells};
+  EXPECT_THROW(
+      SuperPointProbeDescriptorSize({cv::Mat(4, semi_size, CV_32F, cv::Scalar(0)), desc}, "m.onnx"),
+      InputError);
 }
 
 TEST(SuperPointPostprocess, HeatmapIsSoftmaxWithDustbinDroppedAndDepthToSpace) {

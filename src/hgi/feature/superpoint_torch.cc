@@ -17,9 +17,6 @@ namespace hgi::feature {
 
 namespace {
 
-// Side of the gray probe image used to check a model's outputs when it is loaded.
-constexpr int kProbeSide = 4 * kSuperPointCell;
-
 bool CpuHasVnni() {
 #if defined(__x86_64__) || defined(__i386__)
   return __builtin_cpu_supports("avx512vnni") || __builtin_cpu_supports("avxvnni");
@@ -90,20 +87,12 @@ SuperPointTorchExtractor::SuperPointTorchExtractor(const std::string& model_path
   }
   SuperPointTensors probe;
   try {
-    probe = infer(cv::Mat::zeros(kProbeSide, kProbeSide, CV_8U));
+    probe = infer(cv::Mat::zeros(kSuperPointProbeSide, kSuperPointProbeSide, CV_8U));
   } catch (const c10::Error& e) {
     throw InputError(path_, "not a SuperPoint TorchScript model (needs input [1,1,H,W] and "
                             "outputs (semi, desc)): " + FirstLine(e));
   }
-  const int cells = kProbeSide / kSuperPointCell;
-  const auto has_shape = [&](const cv::Mat& m, int channels) {
-    return m.dims == 4 && m.size[0] == 1 && (channels == 0 || m.size[1] == channels) &&
-           m.size[2] == cells && m.size[3] == cells;
-  };
-  if (!has_shape(probe.semi, kSuperPointSemiChannels) || !has_shape(probe.desc, 0))
-    throw InputError(path_,
-                     "not a SuperPoint model: expected semi [1,65,H/8,W/8] and desc [1,D,H/8,W/8]");
-  descriptor_size_ = probe.desc.size[1];
+  descriptor_size_ = SuperPointProbeDescriptorSize(probe, path_);
 }
 
 SuperPointTorchExtractor::~SuperPointTorchExtractor() = default;

@@ -212,4 +212,14 @@ std::unique_ptr<LoopDetector> CreateLoopDetector(LoopMode mode, const LoopSettin
   return nullptr;
 }
 
+feature::HgiFeatureSettings LoopFeatureSettings(const io::Settings& settings, int width) {
+  feature::HgiFeatureSettings hs = feature::HgiFeatureSettings::FromSettings(settings);
+  if (width >= 0)
+    hs.superpoint.width = width;
+  else if (settings.getInt("HGI.SuperPoint.width", -1) < 0)
+    hs.superpoint.width = LoopSettings::kSuperPointWidth;
+  hs.validate("--width");
+  return hs;
+}
+
 }  // namespace hgi::loop

@@ -120,6 +120,11 @@ struct LoopSettings {
   std::array<GatingSettings*, 4> gatings() { return {&orb.gating, &geometric.gating, &salient.gating, &hgi.gating}; }
 };
 
+/// The HGI feature settings of loop detection: the file's HGI.* keys with SuperPoint at `width`
+/// when it is >= 0 (--width), else at the file's HGI.SuperPoint.width, else at
+/// LoopSettings::kSuperPointWidth. Throws InputError naming --width for an invalid width.
+feature::HgiFeatureSettings LoopFeatureSettings(const io::Settings& settings, int width);
+
 std::unique_ptr<LoopDetector> CreateLoopDetector(LoopMode mode, const LoopSettings& settings,
                                                  const LoopVocabularies& vocabularies);
 

@@ -97,5 +97,15 @@ TEST(LoopSettings, ConsistencyMissesAreReadAndChecked) {
                InputError);
 }
 
+TEST(LoopSettings, FeatureWidthIsTheOptionElseTheFileElseLoopDetections) {
+  const auto empty = io::Settings::FromString("%YAML:1.0\n");
+  const auto file = io::Settings::FromString("%YAML:1.0\nHGI.SuperPoint.width: 416\n");
+  EXPECT_EQ(LoopFeatureSettings(empty, -1).superpoint.width, LoopSettings::kSuperPointWidth);
+  EXPECT_EQ(LoopFeatureSettings(file, -1).superpoint.width, 416);
+  EXPECT_EQ(LoopFeatureSettings(file, 512).superpoint.width, 512);
+  EXPECT_EQ(LoopFeatureSettings(file, 0).superpoint.width, 0);  // native
+  EXPECT_THROW(LoopFeatureSettings(empty, 321), InputError);    // not a multiple of 8
+}
+
 }  // namespace
 }  // namespace hgi::loop

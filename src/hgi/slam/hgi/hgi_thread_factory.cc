@@ -37,12 +37,7 @@ std::unique_ptr<HgiLoopThread> CreateHgiLoopThread(const HgiThreadOptions& o,
                                                    const io::Settings& settings,
                                                    const HgiThreadSettings& thread,
                                                    std::shared_ptr<const bow::OrbVocabulary> orb) {
-  feature::HgiFeatureSettings hs = feature::HgiFeatureSettings::FromSettings(settings);
-  if (o.width >= 0)
-    hs.superpoint.width = o.width;
-  else if (settings.getInt("HGI.SuperPoint.width", -1) < 0)
-    hs.superpoint.width = loop::LoopSettings::kSuperPointWidth;
-  hs.validate("--width");
+  const feature::HgiFeatureSettings hs = loop::LoopFeatureSettings(settings, o.width);
   const loop::LoopSettings detector_settings = ThreadDetectorSettings(settings, thread);
   auto geometric = feature::CreateGeometricExtractor(hs, o.models);
   auto saliency = feature::CreateSaliencyModel(hs, o.models);
