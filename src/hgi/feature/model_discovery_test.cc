@@ -23,28 +23,11 @@ namespace fs = std::filesystem;
 // cleared too: these tests are about the ONNX files (superpoint_torch_test.cc has the rest).
 class ScopedModelsEnv {
  public:
-  explicit ScopedModelsEnv(const std::string& value) {
-    if (const char* torch = std::getenv(kTorchModelsEnvironmentVariable)) torch_old_ = torch;
-    unsetenv(kTorchModelsEnvironmentVariable);
-    if (const char* old = std::getenv(kModelsEnvironmentVariable)) old_ = old;
-    if (value.empty())
-      unsetenv(kModelsEnvironmentVariable);
-    else
-      setenv(kModelsEnvironmentVariable, value.c_str(), 1);
-  }
-  ~ScopedModelsEnv() {
-    if (torch_old_) setenv(kTorchModelsEnvironmentVariable, torch_old_->c_str(), 1);
-    if (old_)
-      setenv(kModelsEnvironmentVariable, old_->c_str(), 1);
-    else
-      unsetenv(kModelsEnvironmentVariable);
-  }
-  ScopedModelsEnv(const ScopedModelsEnv&) = delete;
-  ScopedModelsEnv& operator=(const ScopedModelsEnv&) = delete;
+  explicit ScopedModelsEnv(const std::string& value) : models_(kModelsEnvironmentVariable, value) {}
 
  private:
-  std::optional<std::string> old_;
-  std::optional<std::string> torch_old_;
+  testing::ScopedEnv torch_{kTorchModelsEnvironmentVariable, ""};
+  testing::ScopedEnv models_;
 };
 
 std::string ErrorOf(const std::function<void()>& f) {

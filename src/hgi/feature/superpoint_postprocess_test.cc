@@ -35,6 +35,14 @@ TEST(SuperPointPostprocess, ProbeOutputsGiveTheDescriptorSizeOrAClearError) {
   EXPECT_THROW(SuperPointProbeDescriptorSize({EmptySemi(kCells, kCells + 1), desc}, "m.onnx"),
                InputError);
   EXPECT_THROW(SuperPointProbeDescriptorSize({EmptySemi(), cv::Mat()}, "m.onnx"), InputError);
+  const int small_desc[] = {1, 128, kCells - 1, kCells};
+  try {
+    SuperPointProbeDescriptorSize({EmptySemi(), cv::Mat(4, small_desc, CV_32F, cv::Scalar(0))},
+                                  "m.onnx");
+    ADD_FAILURE() << "a desc on the wrong grid was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.path(), "m.onnx");
+  }
   const int semi_size[] = {1, kSuperPointSemiChannels - 1, kCells, kCells};
   EXPECT_THROW(
       SuperPointProbeDescriptorSize({cv::Mat(4, semi_size, CV_32F, cv::Scalar(0)), desc}, "m.onnx"),

@@ -216,7 +216,7 @@ feature::HgiFeatureSettings LoopFeatureSettings(const io::Settings& settings, in
   feature::HgiFeatureSettings hs = feature::HgiFeatureSettings::FromSettings(settings);
   if (width >= 0)
     hs.superpoint.width = width;
-  else if (settings.getInt("HGI.SuperPoint.width", -1) < 0)
+  else if (!settings.has("HGI.SuperPoint.width"))
     hs.superpoint.width = LoopSettings::kSuperPointWidth;
   hs.validate("--width");
   return hs;

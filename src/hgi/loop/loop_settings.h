@@ -5,6 +5,7 @@
 #include <array>
 #include <memory>
 
+#include "hgi/feature/hgi_features.h"
 #include "hgi/io/settings.h"
 #include "hgi/loop/bow_loop_detector.h"
 #include "hgi/loop/hgi_loop_detector.h"
@@ -122,7 +123,8 @@ struct LoopSettings {
 
 /// The HGI feature settings of loop detection: the file's HGI.* keys with SuperPoint at `width`
 /// when it is >= 0 (--width), else at the file's HGI.SuperPoint.width, else at
-/// LoopSettings::kSuperPointWidth. Throws InputError naming --width for an invalid width.
+/// LoopSettings::kSuperPointWidth. Throws InputError naming the file for an invalid HGI.* value,
+/// --width for an invalid `width`.
 feature::HgiFeatureSettings LoopFeatureSettings(const io::Settings& settings, int width);
 
 std::unique_ptr<LoopDetector> CreateLoopDetector(LoopMode mode, const LoopSettings& settings,

@@ -302,6 +302,11 @@ TEST(HgiLoopThread, DetectorSettingsAreLoopDetectionsWithTheFileOverThem) {
   o = ThreadDetectorSettings(file, thread);
   EXPECT_EQ(o.consistency().queries, 4u);
   EXPECT_DOUBLE_EQ(o.hgi.fusion.threshold, 0.7);
+  thread.verify = true;
+  o = ThreadDetectorSettings(file, thread);
+  EXPECT_TRUE(o.verification().enabled);
+  EXPECT_EQ(o.consistency().queries, 4u);
+  EXPECT_DOUBLE_EQ(o.hgi.fusion.threshold, 0.7);
   EXPECT_THROW(ThreadDetectorSettings(
                    io::Settings::FromString("%YAML:1.0\nLoop.verify.candidates: 0\n"), thread),
                InputError);
