@@ -130,8 +130,14 @@ LoopEvaluation EvaluateLoops(const std::vector<LoopDetection>& detections,
     }
   }
   std::vector<Candidate> candidates;
-  for (const auto& [query, d] : best)
-    candidates.push_back({d->score, ground_truth.IsLoopPair(query, d->match)});
+  std::size_t same_direction_true_positives = 0;  // at the threshold, as Measure counts them
+  for (const auto& [query, d] : best) {
+    const bool correct = ground_truth.IsLoopPair(query, d->match);
+    candidates.push_back({d->score, correct});
+    if (correct && d->score >= threshold &&
+        ground_truth.HasSameDirectionLoop(static_cast<std::size_t>(query)))
+      ++same_direction_true_positives;
+  }
   ev.queries_with_candidate = candidates.size();
 
   ev.at_threshold = Measure(candidates, positives, threshold);
@@ -139,11 +145,7 @@ LoopEvaluation EvaluateLoops(const std::vector<LoopDetection>& detections,
     SameDirectionRecall same;
     same.max_angle_deg = ev.rule.same_direction_deg;
     for (std::size_t q : queries) same.positives += ground_truth.HasSameDirectionLoop(q);
-    for (const auto& [query, d] : best)
-      if (d->score >= threshold &&
-          ground_truth.HasSameDirectionLoop(static_cast<std::size_t>(query)) &&
-          ground_truth.IsLoopPair(query, d->match))
-        ++same.true_positives;
+    same.true_positives = same_direction_true_positives;
     same.recall = same.positives ? static_cast<double>(same.true_positives) / same.positives : 0.0;
     same.reachable = positives ? static_cast<double>(same.positives) / positives : 0.0;
     ev.same_direction = same;
