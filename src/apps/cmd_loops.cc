@@ -47,7 +47,7 @@ struct LoopsOptions {
   int min_inliers = -1, verify_candidates = -1, max_hamming = -1, verify_max_features = -1;
   double verify_ratio = -1, ransac_threshold = -1, max_planar_ratio = -1;
   int min_geometric_inliers = -1, consistency = -1, consistency_frames = -1, consistency_misses = -1;
-  int min_orb_only_inliers = -1, verify_geometric_width = -1;
+  int min_orb_only_inliers = -1, verify_geometric_width = -1, min_geometric_points = -1;
   double min_inlier_ratio = -1, geometric_ratio = -1;
   std::string normaliser, verify_features;
 };
@@ -105,6 +105,7 @@ loop::LoopSettings DetectorSettings(const LoopsOptions& o, const io::Settings& s
   if (o.min_orb_only_inliers >= 0) v.min_orb_only_inliers = o.min_orb_only_inliers;
   if (o.geometric_ratio >= 0) v.geometric_ratio = o.geometric_ratio;
   if (o.verify_geometric_width >= 0) v.geometric_width = o.verify_geometric_width;
+  if (o.min_geometric_points >= 0) v.min_geometric_points = o.min_geometric_points;
   s.setVerification(v);
   loop::ConsistencySettings c = s.consistency();
   if (o.consistency >= 0) c.queries = static_cast<std::size_t>(o.consistency);
@@ -122,47 +123,51 @@ nlohmann::json SettingsJson(const loop::LoopSettings& s) {
                           {"quantile", n.quantile},
                           {"window", n.window}};
   };
-  return {{"temporal_window", s.hgi.gating.temporal_window},
-          {"skip_closed", s.hgi.gating.skip_closed},
-          {"storage_threshold", s.hgi.gating.storage_threshold},
-          {"hgi",
-           {{"threshold", s.hgi.fusion.threshold},
-            {"salient_weight", s.hgi.fusion.salient_weight},
-            {"geometric_weight", s.hgi.fusion.geometric_weight},
-            {"geometric_normaliser", normaliser(s.hgi.geometric_normaliser)},
-            {"salient_normaliser", normaliser(s.hgi.salient_normaliser)},
-            {"candidates_per_model", s.hgi.candidates_per_model}}},
-          {"geometric", {{"threshold", s.geometric.threshold}, {"normaliser", normaliser(s.geometric.normaliser)}}},
-          {"salient", {{"threshold", s.salient.threshold}, {"normaliser", normaliser(s.salient.normaliser)}}},
-          {"orb",
-           {{"threshold", s.orb.threshold},
-            {"storage_threshold", s.orb.storage_threshold},
-            {"consistency", s.orb.consistency},
-            {"min_common_words_ratio", s.orb.min_common_words_ratio},
-            {"min_accumulated_ratio", s.orb.min_accumulated_ratio},
-            {"group_neighbours", s.orb.group_neighbours}}},
-          {"verification",
-           {{"enabled", s.verification().enabled},
-            {"modes", "orb, geometric, salient, hgi"},
-            {"features", loop::ToString(s.verification().features)},
-            {"candidates", s.verification().candidates},
-            {"min_inliers", s.verification().min_inliers},
-            {"ratio", s.verification().ratio},
-            {"ransac_threshold_px", s.verification().ransac_threshold_px},
-            {"max_features", s.verification().max_features},
-            {"max_planar_ratio", s.verification().max_planar_ratio},
-            {"most_inliers", s.verification().most_inliers},
-            {"max_hamming", s.verification().max_hamming},
-            {"min_geometric_inliers", s.verification().min_geometric_inliers},
-            {"min_inlier_ratio", s.verification().min_inlier_ratio},
-            {"min_orb_only_inliers", s.verification().min_orb_only_inliers},
-            {"geometric_ratio", s.verification().geometric_ratio},
-            {"geometric_width", s.verification().geometric_width}}},
-          {"consistency",
-           {{"queries", s.consistency().queries},
-            {"max_frame_gap", s.consistency().max_frame_gap},
-            {"max_misses", s.consistency().max_misses},
-            {"modes", "geometric, salient, hgi (orb: its own)"}}}};
+  return {
+      {"temporal_window", s.hgi.gating.temporal_window},
+      {"skip_closed", s.hgi.gating.skip_closed},
+      {"storage_threshold", s.hgi.gating.storage_threshold},
+      {"hgi",
+       {{"threshold", s.hgi.fusion.threshold},
+        {"salient_weight", s.hgi.fusion.salient_weight},
+        {"geometric_weight", s.hgi.fusion.geometric_weight},
+        {"geometric_normaliser", normaliser(s.hgi.geometric_normaliser)},
+        {"salient_normaliser", normaliser(s.hgi.salient_normaliser)},
+        {"candidates_per_model", s.hgi.candidates_per_model}}},
+      {"geometric",
+       {{"threshold", s.geometric.threshold}, {"normaliser", normaliser(s.geometric.normaliser)}}},
+      {"salient",
+       {{"threshold", s.salient.threshold}, {"normaliser", normaliser(s.salient.normaliser)}}},
+      {"orb",
+       {{"threshold", s.orb.threshold},
+        {"storage_threshold", s.orb.storage_threshold},
+        {"consistency", s.orb.consistency},
+        {"min_common_words_ratio", s.orb.min_common_words_ratio},
+        {"min_accumulated_ratio", s.orb.min_accumulated_ratio},
+        {"group_neighbours", s.orb.group_neighbours}}},
+      {"verification",
+       {{"enabled", s.verification().enabled},
+        {"modes", "orb, geometric, salient, hgi"},
+        {"features", loop::ToString(s.verification().features)},
+        {"candidates", s.verification().candidates},
+        {"min_inliers", s.verification().min_inliers},
+        {"ratio", s.verification().ratio},
+        {"ransac_threshold_px", s.verification().ransac_threshold_px},
+        {"max_features", s.verification().max_features},
+        {"max_planar_ratio", s.verification().max_planar_ratio},
+        {"most_inliers", s.verification().most_inliers},
+        {"max_hamming", s.verification().max_hamming},
+        {"min_geometric_inliers", s.verification().min_geometric_inliers},
+        {"min_inlier_ratio", s.verification().min_inlier_ratio},
+        {"min_orb_only_inliers", s.verification().min_orb_only_inliers},
+        {"geometric_ratio", s.verification().geometric_ratio},
+        {"geometric_width", s.verification().geometric_width},
+        {"min_geometric_points", s.verification().min_geometric_points}}},
+      {"consistency",
+       {{"queries", s.consistency().queries},
+        {"max_frame_gap", s.consistency().max_frame_gap},
+        {"max_misses", s.consistency().max_misses},
+        {"modes", "geometric, salient, hgi (orb: its own)"}}}};
 }
 
 std::uint64_t FileSize(const std::string& path) {
@@ -443,6 +448,9 @@ void RegisterLoopsCommand(CLI::App& app) {
   cmd->add_option("--min-orb-only-inliers", o->min_orb_only_inliers,
                   "Verification with both feature sets: ORB inliers that pass alone when the "
                   "geometric set fails (0: off)");
+  cmd->add_option("--min-geometric-points", o->min_geometric_points,
+                  "Verification with both feature sets: fewest merged geometric points in each "
+                  "frame for that set to be judged; below, the ORB set alone decides (0: always)");
   cmd->add_option("--verify-geometric-width", o->verify_geometric_width,
                   "Verification: the geometric set is the centre frame's SuperPoint set at this "
                   "width, unfiltered (0: the merged set of the triple; multiple of 8)");

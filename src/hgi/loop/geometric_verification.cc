@@ -181,9 +181,13 @@ VerificationResult VerifyPair(const VerificationFeatures& all_query,
 bool Passes(const VerificationResult& result, const VerificationSettings& settings) {
   const bool orb_alone = settings.min_orb_only_inliers > 0 &&
                          result.inliers >= settings.min_orb_only_inliers;
-  const bool geometric_ok = settings.features != VerificationFeatureKind::kBoth ||
-                            result.geometric_inliers >= settings.min_geometric_inliers ||
-                            orb_alone;
+  // A set too small to judge (min_geometric_points) leaves the ORB set alone, at the count
+  // it needs alone.
+  const bool unjudged_ok =
+      !result.geometric_judged &&
+      result.inliers >= std::max(settings.min_inliers, settings.min_orb_only_inliers);
+  const bool geometric_ok = settings.features != VerificationFeatureKind::kBoth || unjudged_ok ||
+                            result.geometric_inliers >= settings.min_geometric_inliers || orb_alone;
   return result.inliers >= settings.min_inliers && geometric_ok &&
          result.inliers >= settings.min_inlier_ratio * result.matches &&
          result.homography_inliers <= settings.max_planar_ratio * result.inliers;
@@ -219,6 +223,16 @@ VerificationResult CandidateVerifier::verify(const VerificationFeatures& geometr
     return VerifyPair(uses_orb ? orb : geometric, stored_[entry], primary);
   // Both sets: the merged geometric set first (about 100 points, a few times cheaper to match
   // than the ORB set); a candidate it rejects cannot pass, so its ORB set is not matched.
+  const std::size_t fewest_points =
+      std::min(geometric.points.size(), stored_geometric_[entry].points.size());
+  if (fewest_points < static_cast<std::size_t>(settings_.min_geometric_points)) {
+    // Too few points to judge the place by the geometric set: the ORB set alone decides.
+    VerificationSettings alone = primary;
+    alone.min_inliers = std::max(primary.min_inliers, settings_.min_orb_only_inliers);
+    VerificationResult result = VerifyPair(orb, stored_[entry], alone);
+    result.geometric_judged = false;
+    return result;
+  }
   VerificationSettings second = settings_;
   second.min_inliers = settings_.min_geometric_inliers;
   second.ratio = settings_.geometric_ratio;

@@ -102,6 +102,13 @@ struct VerificationSettings {
   /// set. Read where the features are made (verification_set.h), not by the verifier
   /// (ours; docs/LOOPS.md, seventh round).
   int geometric_width = 0;
+  /// With `features` kBoth: the merged geometric set is judged only when the query's and the
+  /// candidate's each hold at least this many points; below it (a low-texture place, where
+  /// even two consecutive HGI frames give under min_geometric_inliers inliers) the ORB set
+  /// alone decides, with max(min_inliers, min_orb_only_inliers) inliers. 0: always judged
+  /// (ours; LoopSettings picks the default measured on the training renders, docs/LOOPS.md,
+  /// ninth round).
+  int min_geometric_points = 0;
 };
 
 /// The merged geometric features a stored frame keeps for verification.
@@ -123,6 +130,9 @@ struct VerificationResult {
   int homography_inliers = 0;
   /// With kBoth: fundamental-matrix inliers of the merged geometric set (-1: not computed).
   int geometric_inliers = -1;
+  /// With kBoth: false when a frame's merged geometric set was too small to be judged
+  /// (min_geometric_points), so the ORB set alone decided.
+  bool geometric_judged = true;
 };
 
 /// The first `max_features` of `features` (all for 0).
@@ -136,7 +146,8 @@ VerificationResult VerifyPair(const VerificationFeatures& query, const Verificat
 
 /// Enough fundamental-matrix inliers, a large enough inlier ratio, not explained by one plane
 /// (max_planar_ratio) and, with kBoth, enough inliers of the geometric set too (or, with
-/// min_orb_only_inliers, that many ORB inliers instead).
+/// min_orb_only_inliers, that many ORB inliers instead; or, where the geometric set was too
+/// small to judge, max(min_inliers, min_orb_only_inliers) ORB inliers).
 bool Passes(const VerificationResult& result, const VerificationSettings& settings);
 
 /// The verification stage of a detector: keeps each stored frame's features (when enabled)
@@ -154,7 +165,9 @@ class CandidateVerifier {
   /// Verifies the query (its two sets, as for store) against stored entry `entry`. With
   /// kBoth the ORB set gives `inliers` and is matched only when the geometric set (matched
   /// first, the cheaper) passed, or failed with min_orb_only_inliers on (then the ORB set
-  /// alone must reach that many); otherwise `inliers` and `matches` stay 0. `to_beat`: the
+  /// alone must reach that many); otherwise `inliers` and `matches` stay 0. A geometric set
+  /// under min_geometric_points in either frame is not matched (geometric_judged false,
+  /// geometric_inliers -1) and the ORB set alone is. `to_beat`: the
   /// inliers of the candidate chosen so far (most-inliers choice); a candidate with no more
   /// matches than that cannot replace it, so its RANSAC is skipped (inliers 0).
   VerificationResult verify(const VerificationFeatures& geometric, const VerificationFeatures& orb,

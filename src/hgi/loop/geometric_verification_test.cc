@@ -165,6 +165,47 @@ TEST_F(RenderedPairs, OrbSetAlonePassesWhenTheGeometricSetFails) {
   EXPECT_FALSE(verifier.passes(other)) << other.inliers << " ORB inliers";
 }
 
+// A geometric set too small to judge (fewer points than min_geometric_points in the query or
+// the stored frame): with a geometric-set threshold the revisit cannot reach, the revisit
+// passes on its ORB set alone once the smaller of the two SIFT sets is under the count, the
+// other side of the block still fails on its ORB set, and at the smaller set's own size the
+// geometric set is judged again (and fails).
+TEST_F(RenderedPairs, OrbSetAloneDecidesWhereTheGeometricSetIsTooSmall) {
+  VerificationSettings settings;
+  settings.enabled = true;
+  settings.features = VerificationFeatureKind::kBoth;
+  settings.min_inliers = 20;
+  CandidateVerifier both(settings);
+  both.store(first_lap_, orb_first_lap_);
+  const VerificationResult revisit = both.verify(second_lap_, orb_second_lap_, 0);
+  ASSERT_TRUE(both.passes(revisit));
+  settings.min_geometric_inliers = revisit.geometric_inliers + 1;  // the geometric set fails
+  const int fewest =
+      static_cast<int>(std::min(first_lap_.points.size(), second_lap_.points.size()));
+  for (const int min_points : {fewest + 1, fewest}) {
+    settings.min_geometric_points = min_points;
+    CandidateVerifier verifier(settings);
+    verifier.store(first_lap_, orb_first_lap_);
+    const VerificationResult r = verifier.verify(second_lap_, orb_second_lap_, 0);
+    const bool judged = min_points <= fewest;
+    EXPECT_EQ(r.geometric_judged, judged) << min_points << " points";
+    EXPECT_EQ(r.geometric_inliers, judged ? revisit.geometric_inliers : -1);
+    EXPECT_EQ(verifier.passes(r), !judged) << r.inliers << " ORB inliers";
+    if (!judged) {
+      EXPECT_EQ(r.inliers, revisit.inliers);  // the same ORB set, matched alone
+      const VerificationResult other = verifier.verify(elsewhere_, orb_elsewhere_, 0);
+      EXPECT_FALSE(other.geometric_judged);
+      EXPECT_FALSE(verifier.passes(other)) << other.inliers << " ORB inliers";
+    }
+  }
+  // Unjudged, the ORB set alone needs the ORB-only count when that is higher.
+  settings.min_geometric_points = fewest + 1;
+  settings.min_orb_only_inliers = revisit.inliers + 1;
+  CandidateVerifier stricter(settings);
+  stricter.store(first_lap_, orb_first_lap_);
+  EXPECT_FALSE(stricter.passes(stricter.verify(second_lap_, orb_second_lap_, 0)));
+}
+
 // The geometric set's own ratio test: looser than the ORB set's, it keeps at least as many
 // of the revisit's geometric-set matches; stricter, fewer inliers, and a geometric-set
 // threshold that Lowe's 0.8 meets then fails, whatever the ORB set gives (it keeps its own).
@@ -377,6 +418,19 @@ TEST(Passes, BothSetsOrTheOrbSetAlone) {
   EXPECT_FALSE(Passes(r, settings));
   r.geometric_inliers = 10;
   EXPECT_TRUE(Passes(r, settings));  // both sets pass: the ordinary 30 ORB inliers suffice
+  settings.min_orb_only_inliers = 0;
+  r.geometric_inliers = -1;
+  EXPECT_FALSE(Passes(r, settings));
+  r.geometric_judged = false;  // too few points to judge: the ORB set's inliers alone
+  r.inliers = 30;
+  EXPECT_TRUE(Passes(r, settings));
+  r.inliers = 29;
+  EXPECT_FALSE(Passes(r, settings));
+  settings.min_orb_only_inliers = 100;  // unjudged, the ORB-only count when it is higher
+  r.inliers = 99;
+  EXPECT_FALSE(Passes(r, settings));
+  r.inliers = 100;
+  EXPECT_TRUE(Passes(r, settings));
 }
 
 }  // namespace

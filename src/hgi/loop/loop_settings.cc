@@ -37,6 +37,7 @@ LoopSettings::LoopSettings() {
   verification.min_orb_only_inliers = kVerificationMinOrbOnlyInliers;
   verification.geometric_ratio = kVerificationGeometricRatio;
   verification.geometric_width = kVerificationGeometricWidth;
+  verification.min_geometric_points = kVerificationMinGeometricPoints;
   setVerification(verification);
   setConsistency({kConsistencyQueries, kConsistencyMaxFrameGap, kConsistencyMaxMisses});
   hgi.fusion.threshold = kHgiThreshold;
@@ -147,6 +148,7 @@ LoopSettings LoopSettings::FromSettings(const io::Settings& s, LoopSettings base
   v.min_orb_only_inliers = s.getInt("Loop.verify.minOrbOnlyInliers", v.min_orb_only_inliers);
   v.geometric_ratio = s.getDouble("Loop.verify.geometricRatio", v.geometric_ratio);
   v.geometric_width = s.getInt("Loop.verify.geometricWidth", v.geometric_width);
+  v.min_geometric_points = s.getInt("Loop.verify.minGeometricPoints", v.min_geometric_points);
   o.setVerification(v);
   ConsistencySettings c = o.consistency();
   const int queries = s.getInt("Loop.consistency", static_cast<int>(c.queries));
@@ -192,6 +194,7 @@ void LoopSettings::validate(const std::string& origin) const {
         "the ORB-only inliers must be 0 (off) or at least the ORB inliers of both sets");
   check(v.geometric_width >= 0 && v.geometric_width % 8 == 0,
         "the verification set's SuperPoint width must be 0 (the merged set) or a multiple of 8");
+  check(v.min_geometric_points >= 0, "the geometric set's fewest points must not be negative");
   check(consistency().queries >= 1, "the consistency test needs at least 1 query");
   check(consistency().max_frame_gap >= 0, "the consistency frame gap must not be negative");
 }

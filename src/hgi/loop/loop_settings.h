@@ -60,6 +60,11 @@ struct LoopSettings {
   /// The merged SuperPoint set is the verification's geometric set (0; a larger set of the
   /// centre frame at its own width was measured in docs/LOOPS.md, seventh round).
   static constexpr int kVerificationGeometricWidth = 0;
+  /// Below 20 merged SuperPoint points in the query or the candidate the ORB set alone
+  /// decides: over 16 training renders 15 more true loops and no false one (459 / 18 ->
+  /// 474 / 18); each step above 20 adds true loops and false ones 6-9 m from the revisit
+  /// (25: 481 / 21, 40: 487 / 26; docs/LOOPS.md, ninth round).
+  static constexpr int kVerificationMinGeometricPoints = 20;
   /// The same rule without verification (`--no-verify` users pass these): HGI 0.655, one
   /// model 0.66 (docs/LOOPS.md, first round).
   static constexpr double kUnverifiedHgiThreshold = 0.655;

@@ -10,6 +10,21 @@
 namespace hgi::loop {
 namespace {
 
+TEST(LoopSettings, FewestGeometricPointsAreReadAndChecked) {
+  EXPECT_EQ(LoopSettings().verification().min_geometric_points,
+            LoopSettings::kVerificationMinGeometricPoints);
+  const LoopSettings read = LoopSettings::FromSettings(
+      io::Settings::FromString("%YAML:1.0\nLoop.verify.minGeometricPoints: 30\n", "points.yaml"));
+  EXPECT_EQ(read.hgi.verification.min_geometric_points, 30);
+  EXPECT_EQ(read.geometric.verification.min_geometric_points, 30);
+  read.validate("points.yaml");
+  EXPECT_THROW(LoopSettings::FromSettings(
+                   io::Settings::FromString("%YAML:1.0\nLoop.verify.minGeometricPoints: -1\n",
+                                            "negative.yaml"))
+                   .validate("negative.yaml"),
+               InputError);
+}
+
 TEST(LoopSettings, OrbOnlyInliersAreReadAndChecked) {
   const LoopSettings defaults;
   EXPECT_EQ(defaults.verification().min_orb_only_inliers,
