@@ -48,7 +48,10 @@ struct HgiSourceSettings {
   /// wrong-place match (k06s2001, 110 m) 4 verifications instead of 1 (all rejected); on KITTI
   /// 07 it did not close the revisit either (docs/HGI_SLAM.md, "Session 12"). With a shorter
   /// chain in the thread (Loop.consistency 1, or 2 with Loop.consistencyMisses 2) it closes
-  /// k07s2043 but also a look-alike on k07s2013 (docs/HGI_SLAM.md, "Session 15").
+  /// k07s2043 but also a look-alike on k07s2013 (docs/HGI_SLAM.md, "Session 15"). Since the
+  /// detector finds low-texture revisits (Loop.verify.minGeometricPoints), it closes KITTI 07's
+  /// by a single confirmation inlier and changes no training render (k07s2020's revisit gets
+  /// 16-42 of the 50 at every keyframe; docs/HGI_SLAM.md, "Session 16").
   bool every_keyframe = false;
   /// A matched HGI frame maps to the keyframe nearest in time only if it is this close
   /// (HGI.source.maxKeyFrameGap). Ours: twice ORB-SLAM2's longest keyframe gap (mMaxFrames =
