@@ -326,7 +326,7 @@ void RunLoopsCommand(const LoopsOptions& o) {
     runs.push_back(RunMode(mode, detector_settings, vocabularies, records));
     const fs::path dir = fs::path(o.out) / loop::ToString(mode);
     fs::create_directories(dir);
-    WriteQueriesCsv((dir / "queries.csv").string(), runs.back().queries);
+    WriteQueriesCsv((dir / "queries.csv").string(), runs.back().queries, records);
     WriteLoopsCsv((dir / "loops.csv").string(), runs.back().queries);
     WriteCandidatesCsv((dir / "candidates.csv").string(), runs.back().queries);
   }

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <stdexcept>
 
 #include "hgi/util/error.h"
 
@@ -53,18 +54,23 @@ const std::vector<std::pair<std::string, std::vector<std::string>>>& GroupedStag
 
 }  // namespace
 
-void WriteQueriesCsv(const std::string& path, const std::vector<loop::LoopQuery>& queries) {
+void WriteQueriesCsv(const std::string& path, const std::vector<loop::LoopQuery>& queries,
+                     const std::vector<loop::LoopWordsRecord>& records) {
+  if (records.size() != queries.size())
+    throw std::logic_error("WriteQueriesCsv: one record per query");
   auto out = OpenCsv(path);
   out << "query_frame,match_frame,score,geometric_score,salient_score,geometric_distance,"
          "salient_distance,eligible,accepted,stored,similarity_to_last_stored,inliers,"
-         "verified_candidates,homography_inliers,matches,geometric_inliers\n";
-  for (const auto& q : queries)
+         "verified_candidates,homography_inliers,matches,geometric_inliers,geometric_points\n";
+  for (std::size_t i = 0; i < queries.size(); ++i) {
+    const loop::LoopQuery& q = queries[i];
     out << q.frame << ',' << q.match << ',' << Number(q.score) << ',' << Number(q.geometric_score)
         << ',' << Number(q.salient_score) << ',' << Number(q.geometric_distance) << ','
         << Number(q.salient_distance) << ',' << q.eligible << ',' << q.accepted << ',' << q.stored
         << ',' << Number(q.similarity_to_last_stored) << ',' << q.inliers << ','
         << q.verified_candidates << ',' << q.homography_inliers << ',' << q.matches << ','
-        << q.geometric_inliers << '\n';
+        << q.geometric_inliers << ',' << records[i].words.features.points.size() << '\n';
+  }
   if (!out) throw InputError(path, "write failed");
 }
 

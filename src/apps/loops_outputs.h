@@ -23,8 +23,13 @@ struct ModeRun {
 };
 
 /// query_frame,match_frame,score,geometric_score,salient_score,geometric_distance,
-/// salient_distance,eligible,accepted,stored,similarity_to_last_stored
-void WriteQueriesCsv(const std::string& path, const std::vector<loop::LoopQuery>& queries);
+/// salient_distance,eligible,accepted,stored,similarity_to_last_stored,inliers,
+/// verified_candidates,homography_inliers,matches,geometric_inliers,geometric_points: one row
+/// per query; `records` are the queries' words in the same order, whose geometric_points is
+/// the size of the query's verification set (the merged SuperPoint set; 0 without
+/// verification), what Loop.verify.minGeometricPoints compares.
+void WriteQueriesCsv(const std::string& path, const std::vector<loop::LoopQuery>& queries,
+                     const std::vector<loop::LoopWordsRecord>& records);
 /// query_frame,rank,match_frame,score,geometric_inliers,matches,inliers,passed: every
 /// verified candidate of every query, in the order verified (rank 0: the best score).
 void WriteCandidatesCsv(const std::string& path, const std::vector<loop::LoopQuery>& queries);

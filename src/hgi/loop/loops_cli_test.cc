@@ -15,6 +15,7 @@
 #include "hgi/eval/loop_detections.h"
 #include "hgi/eval/loop_ground_truth.h"
 #include "hgi/io/trajectory.h"
+#include "hgi/loop/loop_settings.h"
 #include "test_data.h"
 
 namespace hgi::loop {
@@ -156,7 +157,23 @@ TEST_F(LoopsCommand, WritesDetectionsAndEvaluatesThemAgainstGroundTruth) {
   ASSERT_EQ(Run(out.string(), 1.0, &output), "0") << output;
   for (const char* mode : {"orb", "geometric", "salient", "hgi"}) {
     EXPECT_EQ(FirstLine(out / mode / "loops.csv"), "query_frame,match_frame,score") << mode;
-    EXPECT_EQ(FirstLine(out / mode / "queries.csv").rfind("query_frame,match_frame,score,", 0), 0u);
+    const std::string header = FirstLine(out / mode / "queries.csv");
+    EXPECT_EQ(header.rfind("query_frame,match_frame,score,", 0), 0u);
+    EXPECT_EQ(header.substr(header.rfind(',') + 1), "geometric_points") << header;
+  }
+  // Verification is on by default, so every query keeps its merged geometric set: its size is
+  // written, and the built-in textured loop never has a set too small to judge.
+  {
+    std::ifstream queries(out / "hgi" / "queries.csv");
+    std::string line;
+    std::getline(queries, line);
+    int rows = 0;
+    while (std::getline(queries, line)) {
+      const long points = std::stol(line.substr(line.rfind(',') + 1));
+      EXPECT_GE(points, loop::LoopSettings::kVerificationMinGeometricPoints) << line;
+      ++rows;
+    }
+    EXPECT_GT(rows, 0);
   }
   EXPECT_EQ(FirstLine(out / "timing.csv").rfind("frame,", 0), 0u);
   EXPECT_TRUE(fs::file_size(out / "pr_curves.png") > 1000);
