@@ -179,14 +179,13 @@ VerificationResult VerifyPair(const VerificationFeatures& all_query,
 }
 
 bool Passes(const VerificationResult& result, const VerificationSettings& settings) {
-  const bool orb_alone = settings.min_orb_only_inliers > 0 &&
-                         result.inliers >= settings.min_orb_only_inliers;
-  // A set too small to judge (min_geometric_points) leaves the ORB set alone, at the count
-  // it needs alone.
-  const bool unjudged_ok =
-      !result.geometric_judged &&
+  // The ORB set alone, where the geometric set failed with min_orb_only_inliers on or was too
+  // small to judge (min_geometric_points), needs the higher of the two counts.
+  const bool orb_alone_allowed = !result.geometric_judged || settings.min_orb_only_inliers > 0;
+  const bool orb_alone =
+      orb_alone_allowed &&
       result.inliers >= std::max(settings.min_inliers, settings.min_orb_only_inliers);
-  const bool geometric_ok = settings.features != VerificationFeatureKind::kBoth || unjudged_ok ||
+  const bool geometric_ok = settings.features != VerificationFeatureKind::kBoth ||
                             result.geometric_inliers >= settings.min_geometric_inliers || orb_alone;
   return result.inliers >= settings.min_inliers && geometric_ok &&
          result.inliers >= settings.min_inlier_ratio * result.matches &&
@@ -221,15 +220,19 @@ VerificationResult CandidateVerifier::verify(const VerificationFeatures& geometr
   const bool uses_orb = UsesOrbFeatures(settings_.features);
   if (settings_.features != VerificationFeatureKind::kBoth)
     return VerifyPair(uses_orb ? orb : geometric, stored_[entry], primary);
+  // The ORB set alone decides, with its own (higher) count when min_orb_only_inliers is on.
+  const auto orb_alone = [&] {
+    VerificationSettings alone = primary;
+    alone.min_inliers = std::max(primary.min_inliers, settings_.min_orb_only_inliers);
+    return VerifyPair(orb, stored_[entry], alone);
+  };
   // Both sets: the merged geometric set first (about 100 points, a few times cheaper to match
   // than the ORB set); a candidate it rejects cannot pass, so its ORB set is not matched.
   const std::size_t fewest_points =
       std::min(geometric.points.size(), stored_geometric_[entry].points.size());
   if (fewest_points < static_cast<std::size_t>(settings_.min_geometric_points)) {
-    // Too few points to judge the place by the geometric set: the ORB set alone decides.
-    VerificationSettings alone = primary;
-    alone.min_inliers = std::max(primary.min_inliers, settings_.min_orb_only_inliers);
-    VerificationResult result = VerifyPair(orb, stored_[entry], alone);
+    // Too few points to judge the place by the geometric set.
+    VerificationResult result = orb_alone();
     result.geometric_judged = false;
     return result;
   }
@@ -243,10 +246,7 @@ VerificationResult CandidateVerifier::verify(const VerificationFeatures& geometr
   if (geometric_inliers >= settings_.min_geometric_inliers) {
     result = VerifyPair(orb, stored_[entry], primary);
   } else if (settings_.min_orb_only_inliers > 0) {
-    // The geometric set failed: the ORB set alone decides, with its own (higher) count.
-    VerificationSettings alone = primary;
-    alone.min_inliers = std::max(primary.min_inliers, settings_.min_orb_only_inliers);
-    result = VerifyPair(orb, stored_[entry], alone);
+    result = orb_alone();  // the geometric set failed
   }
   result.geometric_inliers = geometric_inliers;
   return result;

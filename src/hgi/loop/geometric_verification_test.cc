@@ -54,6 +54,22 @@ class RenderedPairs : public ::testing::Test {
     second_lap_ = features(first + lap, &orb_second_lap_);
     elsewhere_ = features(first + lap / 2, &orb_elsewhere_);  // the other long side of the block
   }
+  // Both sets verified at 20 ORB inliers, the other checks at their defaults.
+  static VerificationSettings BothSets() {
+    VerificationSettings settings;
+    settings.enabled = true;
+    settings.features = VerificationFeatureKind::kBoth;
+    settings.min_inliers = 20;
+    return settings;
+  }
+  // `query` (and its ORB set) verified against the first lap, the one stored frame.
+  static VerificationResult AgainstFirstLap(const VerificationSettings& settings,
+                                            const VerificationFeatures& query,
+                                            const VerificationFeatures& orb_query) {
+    CandidateVerifier verifier(settings);
+    verifier.store(first_lap_, orb_first_lap_);
+    return verifier.verify(query, orb_query, 0);
+  }
   static VerificationFeatures first_lap_, second_lap_, elsewhere_;
   static VerificationFeatures orb_first_lap_, orb_second_lap_, orb_elsewhere_;
 };
@@ -139,30 +155,21 @@ TEST_F(RenderedPairs, BothFeatureSetsMustPass) {
 // count is at most its own, fails above it, and the other side of the block (few ORB
 // inliers) fails at that count though its ORB set is now matched too.
 TEST_F(RenderedPairs, OrbSetAlonePassesWhenTheGeometricSetFails) {
-  VerificationSettings settings;
-  settings.enabled = true;
-  settings.features = VerificationFeatureKind::kBoth;
-  settings.min_inliers = 20;
-  CandidateVerifier both(settings);
-  both.store(first_lap_, orb_first_lap_);
-  const VerificationResult revisit = both.verify(second_lap_, orb_second_lap_, 0);
+  VerificationSettings settings = BothSets();
+  const VerificationResult revisit = AgainstFirstLap(settings, second_lap_, orb_second_lap_);
   const VerificationResult other_orb = VerifyPair(orb_elsewhere_, orb_first_lap_, settings);
   ASSERT_GT(revisit.inliers, other_orb.inliers);
   settings.min_geometric_inliers = revisit.geometric_inliers + 1;  // the geometric set fails
   for (const int orb_only : {revisit.inliers, revisit.inliers + 1}) {
     settings.min_orb_only_inliers = orb_only;
-    CandidateVerifier verifier(settings);
-    verifier.store(first_lap_, orb_first_lap_);
-    const VerificationResult r = verifier.verify(second_lap_, orb_second_lap_, 0);
+    const VerificationResult r = AgainstFirstLap(settings, second_lap_, orb_second_lap_);
     EXPECT_EQ(r.geometric_inliers, revisit.geometric_inliers);
     EXPECT_LT(r.geometric_inliers, settings.min_geometric_inliers);
-    EXPECT_EQ(verifier.passes(r), orb_only == revisit.inliers) << r.inliers << " ORB inliers";
+    EXPECT_EQ(Passes(r, settings), orb_only == revisit.inliers) << r.inliers << " ORB inliers";
   }
   settings.min_orb_only_inliers = revisit.inliers;
-  CandidateVerifier verifier(settings);
-  verifier.store(first_lap_, orb_first_lap_);
-  const VerificationResult other = verifier.verify(elsewhere_, orb_elsewhere_, 0);
-  EXPECT_FALSE(verifier.passes(other)) << other.inliers << " ORB inliers";
+  const VerificationResult other = AgainstFirstLap(settings, elsewhere_, orb_elsewhere_);
+  EXPECT_FALSE(Passes(other, settings)) << other.inliers << " ORB inliers";
 }
 
 // A geometric set too small to judge (fewer points than min_geometric_points in the query or
@@ -171,39 +178,30 @@ TEST_F(RenderedPairs, OrbSetAlonePassesWhenTheGeometricSetFails) {
 // other side of the block still fails on its ORB set, and at the smaller set's own size the
 // geometric set is judged again (and fails).
 TEST_F(RenderedPairs, OrbSetAloneDecidesWhereTheGeometricSetIsTooSmall) {
-  VerificationSettings settings;
-  settings.enabled = true;
-  settings.features = VerificationFeatureKind::kBoth;
-  settings.min_inliers = 20;
-  CandidateVerifier both(settings);
-  both.store(first_lap_, orb_first_lap_);
-  const VerificationResult revisit = both.verify(second_lap_, orb_second_lap_, 0);
-  ASSERT_TRUE(both.passes(revisit));
+  VerificationSettings settings = BothSets();
+  const VerificationResult revisit = AgainstFirstLap(settings, second_lap_, orb_second_lap_);
+  ASSERT_TRUE(Passes(revisit, settings));
   settings.min_geometric_inliers = revisit.geometric_inliers + 1;  // the geometric set fails
   const int fewest =
       static_cast<int>(std::min(first_lap_.points.size(), second_lap_.points.size()));
   for (const int min_points : {fewest + 1, fewest}) {
     settings.min_geometric_points = min_points;
-    CandidateVerifier verifier(settings);
-    verifier.store(first_lap_, orb_first_lap_);
-    const VerificationResult r = verifier.verify(second_lap_, orb_second_lap_, 0);
+    const VerificationResult r = AgainstFirstLap(settings, second_lap_, orb_second_lap_);
     const bool judged = min_points <= fewest;
     EXPECT_EQ(r.geometric_judged, judged) << min_points << " points";
     EXPECT_EQ(r.geometric_inliers, judged ? revisit.geometric_inliers : -1);
-    EXPECT_EQ(verifier.passes(r), !judged) << r.inliers << " ORB inliers";
+    EXPECT_EQ(Passes(r, settings), !judged) << r.inliers << " ORB inliers";
     if (!judged) {
       EXPECT_EQ(r.inliers, revisit.inliers);  // the same ORB set, matched alone
-      const VerificationResult other = verifier.verify(elsewhere_, orb_elsewhere_, 0);
+      const VerificationResult other = AgainstFirstLap(settings, elsewhere_, orb_elsewhere_);
       EXPECT_FALSE(other.geometric_judged);
-      EXPECT_FALSE(verifier.passes(other)) << other.inliers << " ORB inliers";
+      EXPECT_FALSE(Passes(other, settings)) << other.inliers << " ORB inliers";
     }
   }
   // Unjudged, the ORB set alone needs the ORB-only count when that is higher.
   settings.min_geometric_points = fewest + 1;
   settings.min_orb_only_inliers = revisit.inliers + 1;
-  CandidateVerifier stricter(settings);
-  stricter.store(first_lap_, orb_first_lap_);
-  EXPECT_FALSE(stricter.passes(stricter.verify(second_lap_, orb_second_lap_, 0)));
+  EXPECT_FALSE(Passes(AgainstFirstLap(settings, second_lap_, orb_second_lap_), settings));
 }
 
 // The geometric set's own ratio test: looser than the ORB set's, it keeps at least as many
