@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
+
 #include "hgi/util/error.h"
 
 namespace hgi::slam {
@@ -104,6 +106,34 @@ TEST(SlamSettings, TemporalLoopConfirmationIsASetting) {
   EXPECT_THROW(SlamSettings::FromSettings(
                    io::Settings::FromString("%YAML:1.0\nLoopClosing.confirmMaxMisses: 0\n")),
                InputError);
+}
+
+TEST(SlamSettings, LowTextureCountsAreSettings) {
+  const auto s = SlamSettings::FromSettings(io::Settings::FromString(
+      "%YAML:1.0\nLoopClosing.lowTexture.projectedFraction: 0.4\n"
+      "LoopClosing.lowTexture.optimisedFraction: 0.15\n"
+      "LoopClosing.lowTexture.reprojectedFraction: 0.3\nLoopClosing.lowTexture.minScale: 0.5\n"));
+  const LowTextureSettings& lt = s.loop_closing.low_texture;
+  EXPECT_DOUBLE_EQ(lt.projected_fraction, 0.4);
+  EXPECT_DOUBLE_EQ(lt.optimised_fraction, 0.15);
+  EXPECT_DOUBLE_EQ(lt.reprojected_fraction, 0.3);
+  EXPECT_DOUBLE_EQ(lt.min_scale, 0.5);
+  // By hand: 0.4 of 150 points is 60 of verification's 80; 0.4 of 300 is 120, capped at 80;
+  // 0.4 of 50 is 20, raised to half of 80; 0.15 of 201 is 30.15, so 31 of 50.
+  EXPECT_EQ(lt.Threshold(80, lt.projected_fraction, 150), 60);
+  EXPECT_EQ(lt.Threshold(80, lt.projected_fraction, 300), 80);
+  EXPECT_EQ(lt.Threshold(80, lt.projected_fraction, 50), 40);
+  EXPECT_EQ(lt.Threshold(50, lt.optimised_fraction, 201), 31);
+  EXPECT_EQ(lt.Threshold(50, 0.0, 10), 50);  // a fraction of 0 keeps the count absolute
+  const LowTextureSettings defaults = SlamSettings{}.loop_closing.low_texture;
+  EXPECT_EQ(defaults.Threshold(80, defaults.projected_fraction, 10), 80);
+  for (const char* bad :
+       {"LoopClosing.lowTexture.projectedFraction: -0.1",
+        "LoopClosing.lowTexture.optimisedFraction: 1.5", "LoopClosing.lowTexture.minScale: 0"})
+    EXPECT_THROW(SlamSettings::FromSettings(
+                     io::Settings::FromString(std::string("%YAML:1.0\n") + bad + "\n")),
+                 InputError)
+        << bad;
 }
 
 TEST(SlamSettings, LostMapResetBoundIsASetting) {

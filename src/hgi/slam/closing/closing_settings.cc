@@ -1,5 +1,7 @@
 #include "hgi/slam/closing/closing_settings.h"
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "hgi/util/error.h"
@@ -56,6 +58,19 @@ LoopClosingSettings LoopClosingSettings::FromSettings(const io::Settings& s) {
     throw InputError(s.path(), "LoopClosing.confirmMin* must not be negative");
   if (c.max_misses < 1)
     throw InputError(s.path(), "LoopClosing.confirmMaxMisses must be at least 1");
+  LowTextureSettings& lt = o.low_texture;
+  lt.projected_fraction =
+      s.getDouble("LoopClosing.lowTexture.projectedFraction", lt.projected_fraction);
+  lt.optimised_fraction =
+      s.getDouble("LoopClosing.lowTexture.optimisedFraction", lt.optimised_fraction);
+  lt.reprojected_fraction =
+      s.getDouble("LoopClosing.lowTexture.reprojectedFraction", lt.reprojected_fraction);
+  lt.min_scale = s.getDouble("LoopClosing.lowTexture.minScale", lt.min_scale);
+  for (const double f : {lt.projected_fraction, lt.optimised_fraction, lt.reprojected_fraction})
+    if (!(f >= 0 && f <= 1))
+      throw InputError(s.path(), "LoopClosing.lowTexture.*Fraction must lie in [0, 1]");
+  if (!(lt.min_scale > 0 && lt.min_scale <= 1))
+    throw InputError(s.path(), "LoopClosing.lowTexture.minScale must lie in (0, 1]");
   o.essential_min_weight = s.getInt("LoopClosing.essentialMinWeight", o.essential_min_weight);
   PoseGraphSettings& pg = o.essential_solver;
   pg.iterations = s.getInt("LoopClosing.essentialIterations", pg.iterations);
@@ -96,6 +111,13 @@ LoopClosingSettings LoopClosingSettings::FromSettings(const io::Settings& s) {
   o.global_ba_iterations = s.getInt("LoopClosing.globalBAIterations", o.global_ba_iterations);
   o.global_ba = s.getBool("LoopClosing.globalBA", o.global_ba);
   return o;
+}
+
+int LowTextureSettings::Threshold(int absolute, double fraction, int points) const {
+  if (fraction <= 0) return absolute;
+  const int floor = static_cast<int>(std::ceil(min_scale * absolute));
+  const int scaled = static_cast<int>(std::ceil(fraction * points));
+  return std::clamp(scaled, floor, absolute);
 }
 
 PoseGraphSettings LoopClosingSettings::EssentialSolverDefaults() {

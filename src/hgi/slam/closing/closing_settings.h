@@ -71,6 +71,22 @@ struct LoopConfirmationSettings {
   // OptimizeSim3 runs with verification's sim3_optimization_* (ORB-SLAM3: th2 10 in both).
 };
 
+/// Ours, not ORB-SLAM's: the absolute match counts of verification and confirmation (80
+/// projected, 50 optimised, 100 reprojected) are ORB-SLAM3's, set for full-resolution frames.
+/// A keyframe of a low-texture place holds few map points, and a true revisit there finds fewer
+/// matches than any look-alike street needs. Each count may then also pass as a fraction of the
+/// keyframe's map points (KeyFrame::trackedMapPoints(1) at that moment), never below
+/// min_scale of the absolute count. A fraction of 0 leaves that count absolute.
+struct LowTextureSettings {
+  double projected_fraction = 0;    ///< of the query's points: min_projected_matches (and fused)
+  double optimised_fraction = 0;    ///< of the next keyframe's points: confirmation's optimised
+  double reprojected_fraction = 0;  ///< of the next keyframe's points: confirmation's reprojected
+  double min_scale = 0.6;           ///< the lowest a count may fall, as a fraction of the absolute
+
+  /// The count `absolute` asks for, at `fraction` of a keyframe's `points`.
+  int Threshold(int absolute, double fraction, int points) const;
+};
+
 struct LoopClosingSettings {
   OrbLoopSourceSettings orb;
   Sim3RansacSettings ransac;
@@ -121,6 +137,7 @@ struct LoopClosingSettings {
   double max_correction_rotation_deg = 10.0;
   CovisibleVerificationSettings covisible;
   LoopConfirmationSettings confirmation;
+  LowTextureSettings low_texture;
   // Correction (CorrectLoop, SearchAndFuse, OptimizeEssentialGraph).
   float fuse_radius = 4.0f;        ///< matcher.Fuse(pKF, cvScw, mvpLoopMapPoints, 4, ...)
   float fuse_nn_ratio = 0.8f;      ///< ORBmatcher matcher(0.8)

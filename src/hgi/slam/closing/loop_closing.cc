@@ -244,7 +244,7 @@ bool LoopClosing::confirm(const std::shared_ptr<KeyFrame>& keyframe,
   CorrectionPlausibility correction;
   if (usable) {
     c = ConfirmLoop(*keyframe, *p.last, p.S_lw, *matched, p.loop.loop_points,
-                    settings_.confirmation, sim3Optimization(), matcher_);
+                    settings_.confirmation, settings_.low_texture, sim3Optimization(), matcher_);
     r.travel = keyFramePath(matched->id, keyframe->id);
     correction = CheckCorrection(keyframe->pose(), ToSE3(c.S_cw), r.travel, settings_);
     r.rotation_deg = correction.rotation_deg;
@@ -253,6 +253,7 @@ bool LoopClosing::confirm(const std::shared_ptr<KeyFrame>& keyframe,
   r.projected = c.projected;
   r.optimised = c.optimised;
   r.reprojected = c.reprojected;
+  r.keyframe_points = c.keyframe_points;
   const double travel = r.travel;
   const bool last_needed = p.confirmations + 1 >= settings_.confirmation.keyframes;
   // The points fused into the correcting keyframe are found as verification finds them
@@ -266,8 +267,10 @@ bool LoopClosing::confirm(const std::shared_ptr<KeyFrame>& keyframe,
     fused_count = SearchByProjectionSim3(*keyframe, c.S_cw, p.loop.loop_points, &fused,
                                          settings_.projection_radius, matcher_);
   }
-  const bool found = c.confirmed && correction.plausible() &&
-                     (!last_needed || fused_count >= settings_.min_projected_matches);
+  const int min_fused = settings_.low_texture.Threshold(
+      settings_.min_projected_matches, settings_.low_texture.projected_fraction, c.keyframe_points);
+  const bool found =
+      c.confirmed && correction.plausible() && (!last_needed || fused_count >= min_fused);
   const auto publish = [&](const char* outcome) {
     r.outcome = outcome;
     std::lock_guard lock(records_mutex_);
@@ -503,7 +506,10 @@ LoopVerification LoopClosing::verify(const std::shared_ptr<KeyFrame>& keyframe,
   int total = 0;
   for (const auto& p : out.current_matches) total += p != nullptr;
   out.record.projected_matches = total;
-  const bool enough_matches = total >= settings_.min_projected_matches;
+  const bool enough_matches =
+      total >= settings_.low_texture.Threshold(settings_.min_projected_matches,
+                                               settings_.low_texture.projected_fraction,
+                                               verified_record->query_points);
   out.record.travel = keyFramePath(out.matched->id, keyframe->id);
   const CorrectionPlausibility correction =
       CheckCorrection(keyframe->pose(), ToSE3(out.S_cw), out.record.travel, settings_);

@@ -399,7 +399,7 @@ void CheckTemporalConfirmation(LoopRun& r) {
   ASSERT_TRUE(next);
   const LoopConfirmation same =
       ConfirmLoop(*next, *query, geometry::Sim3(query->pose()), *matched, loop_points(matched),
-                  settings, Sim3OptimizationSettings{}, MatcherSettings{});
+                  settings, LowTextureSettings{}, Sim3OptimizationSettings{}, MatcherSettings{});
   std::printf(
       "the loop from the keyframe before its query: %d projected, %d optimised, %d "
       "reprojected\n",
@@ -407,6 +407,32 @@ void CheckTemporalConfirmation(LoopRun& r) {
   EXPECT_TRUE(same.confirmed);
   EXPECT_GE(same.reprojected, settings.min_reprojected);
   EXPECT_EQ(CountMatches(same.matches), same.reprojected);
+  EXPECT_EQ(same.keyframe_points, next->trackedMapPoints(1));
+  EXPECT_EQ(same.min_optimised, settings.min_optimised);  // low texture off: the absolute counts
+
+  // Low texture: asked for one optimised inlier more than it has, the keyframe misses; when the
+  // count may also pass as a fraction of its map points that it reaches, it confirms.
+  LoopConfirmationSettings strict = settings;
+  strict.min_optimised = same.optimised + 1;
+  const auto confirm_with = [&](const LowTextureSettings& low_texture) {
+    return ConfirmLoop(*next, *query, geometry::Sim3(query->pose()), *matched, loop_points(matched),
+                       strict, low_texture, Sim3OptimizationSettings{}, MatcherSettings{});
+  };
+  const LoopConfirmation missed = confirm_with(LowTextureSettings{});
+  EXPECT_FALSE(missed.confirmed);
+  EXPECT_EQ(missed.optimised, same.optimised);
+  EXPECT_EQ(missed.reprojected, -1);
+  LowTextureSettings low_texture;
+  low_texture.optimised_fraction = (same.optimised - 0.5) / same.keyframe_points;
+  low_texture.min_scale = 0.5;
+  const LoopConfirmation scaled = confirm_with(low_texture);
+  EXPECT_EQ(scaled.min_optimised, same.optimised);
+  EXPECT_TRUE(scaled.confirmed);
+  EXPECT_EQ(scaled.reprojected, same.reprojected);
+  // Never below min_scale of the absolute count, however few the points.
+  low_texture.optimised_fraction = 1e-6;
+  EXPECT_EQ(confirm_with(low_texture).min_optimised,
+            static_cast<int>(std::ceil(0.5 * strict.min_optimised)));
 
   const auto first_lap = keyframes[keyframes.size() / 3];
   const auto after = keyframes[keyframes.size() / 3 + 1];
@@ -421,9 +447,9 @@ void CheckTemporalConfirmation(LoopRun& r) {
   }
   ASSERT_TRUE(look_alike);
   // As if the first-lap query had been verified against the look-alike where it stands.
-  const LoopConfirmation other =
-      ConfirmLoop(*after, *first_lap, geometry::Sim3(look_alike->pose()), *look_alike,
-                  loop_points(look_alike), settings, Sim3OptimizationSettings{}, MatcherSettings{});
+  const LoopConfirmation other = ConfirmLoop(
+      *after, *first_lap, geometry::Sim3(look_alike->pose()), *look_alike, loop_points(look_alike),
+      settings, LowTextureSettings{}, Sim3OptimizationSettings{}, MatcherSettings{});
   std::printf("a look-alike from the next keyframe: %d projected, %d optimised, %d reprojected\n",
               other.projected, other.optimised, other.reprojected);
   EXPECT_FALSE(other.confirmed);

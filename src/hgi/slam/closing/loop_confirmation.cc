@@ -11,9 +11,15 @@ LoopConfirmation ConfirmLoop(const KeyFrame& next, const KeyFrame& last, const g
                              const KeyFrame& matched,
                              const std::vector<std::shared_ptr<MapPoint>>& loop_points,
                              const LoopConfirmationSettings& settings,
+                             const LowTextureSettings& low_texture,
                              const Sim3OptimizationSettings& optimization,
                              const MatcherSettings& matcher) {
   LoopConfirmation out;
+  out.keyframe_points = next.trackedMapPoints(1);
+  out.min_optimised = low_texture.Threshold(settings.min_optimised, low_texture.optimised_fraction,
+                                            out.keyframe_points);
+  out.min_reprojected = low_texture.Threshold(
+      settings.min_reprojected, low_texture.reprojected_fraction, out.keyframe_points);
   // The next keyframe keeps its pose relative to the last one (gScw = gScl * mg2oLoopSlw).
   out.S_cw = geometry::Sim3(next.pose() * last.inversePose()) * S_lw;
   PointMatches matches = FindMatchesByProjection(next, out.S_cw, loop_points, settings.radius,
@@ -30,13 +36,13 @@ LoopConfirmation ConfirmLoop(const KeyFrame& next, const KeyFrame& last, const g
   std::vector<bool> kept(corr.size(), true);
   out.optimised =
       OptimizeSim3(corr, ProjectionOf(next), ProjectionOf(matched), &S_nm, &kept, optimization);
-  if (out.optimised < settings.min_optimised) return out;
+  if (out.optimised < out.min_optimised) return out;
 
   out.S_cw_optimised = S_nm * S_mw;
   matches = FindMatchesByProjection(next, out.S_cw_optimised, loop_points, settings.radius,
                                     settings.hamming_ratio, matcher);
   out.reprojected = CountMatches(matches);
-  if (out.reprojected < settings.min_reprojected) return out;
+  if (out.reprojected < out.min_reprojected) return out;
   out.confirmed = true;
   out.matches = std::move(matches);
   return out;

@@ -24,6 +24,8 @@ struct LoopConfirmation {
   int projected = 0;     ///< matches with the carried similarity
   int optimised = -1;    ///< Sim(3) inliers after the optimisation on them (-1: not reached)
   int reprojected = -1;  ///< matches with the optimised similarity (-1: not reached)
+  int keyframe_points = 0;  ///< the next keyframe's map points, which low texture scales by
+  int min_optimised = 0, min_reprojected = 0;  ///< the counts asked for, after low texture
   /// The keyframe's corrected pose carried from the last one: what the loop is corrected with.
   geometry::Sim3 S_cw;
   /// The similarity optimised on the keyframe's own matches, under which the loop must be found
@@ -36,11 +38,13 @@ struct LoopConfirmation {
 
 /// `S_lw`: the corrected pose of `last`, the keyframe that verified (or last confirmed) the
 /// loop with `matched`; `loop_points`: the matched keyframe's neighbourhood. Tries to find the
-/// loop again from `next`.
+/// loop again from `next`. `low_texture` may lower the optimised and reprojected counts for a
+/// next keyframe with few map points.
 LoopConfirmation ConfirmLoop(const KeyFrame& next, const KeyFrame& last, const geometry::Sim3& S_lw,
                              const KeyFrame& matched,
                              const std::vector<std::shared_ptr<MapPoint>>& loop_points,
                              const LoopConfirmationSettings& settings,
+                             const LowTextureSettings& low_texture,
                              const Sim3OptimizationSettings& optimization,
                              const MatcherSettings& matcher);
 
