@@ -168,14 +168,15 @@ void WriteLoopConfirmations(const std::string& path,
   if (!out) throw InputError(path, "cannot write");
   const GroundTruthDistance true_distance(source);
   out << "keyframe,frame,detected_frame,matched_keyframe,matched_frame,projected,optimised,"
-         "reprojected,keyframe_points,rotation_deg,correction_moved,keyframe_path,outcome,ground_"
+         "reprojected,keyframe_points,fused,rotation_deg,correction_moved,keyframe_path,outcome,"
+         "ground_"
          "truth_distance_"
          "m\n";
   for (const auto& r : records)
     out << r.keyframe << ',' << r.frame << ',' << r.detected_frame << ',' << r.matched_keyframe
         << ',' << r.matched_frame << ',' << r.projected << ',' << r.optimised << ','
-        << r.reprojected << ',' << r.keyframe_points << ',' << r.rotation_deg << ','
-        << r.correction_m << ',' << r.travel << ',' << r.outcome << ','
+        << r.reprojected << ',' << r.keyframe_points << ',' << r.fused << ',' << r.rotation_deg
+        << ',' << r.correction_m << ',' << r.travel << ',' << r.outcome << ','
         << CsvField(true_distance(r.frame, r.matched_frame)) << '\n';
 }
 

@@ -267,6 +267,7 @@ bool LoopClosing::confirm(const std::shared_ptr<KeyFrame>& keyframe,
     fused_count = SearchByProjectionSim3(*keyframe, c.S_cw, p.loop.loop_points, &fused,
                                          settings_.projection_radius, matcher_);
   }
+  r.fused = fused.empty() ? -1 : fused_count;
   const int min_fused = settings_.low_texture.Threshold(
       settings_.min_projected_matches, settings_.low_texture.projected_fraction, c.keyframe_points);
   const bool found =

@@ -67,6 +67,7 @@ struct LoopConfirmationRecord {
   std::uint64_t matched_keyframe = 0, matched_frame = 0;
   int projected = 0, optimised = -1, reprojected = -1;
   int keyframe_points = 0;  ///< the trying keyframe's map points (LoopClosing.lowTexture.*)
+  int fused = -1;           ///< matches to fuse at the correcting keyframe (-1: not reached)
   double rotation_deg = 0, correction_m = 0, travel = 0;
   /// confirmed (the count grows), corrected (the last confirmation: the loop is closed here),
   /// missed, implausible (found, but the correction fails the plausibility bounds),

@@ -362,6 +362,47 @@ void CheckBowRegionVerification(LoopRun& r) {
   EXPECT_GE(records[1].bow_matches_covisibles, records[1].bow_matches);
 }
 
+// Verification's projected count under low texture, on the closed run's loop (ORB-SLAM2's
+// candidate alone, so the pair is not dropped as one neighbourhood): asked for one projected
+// match more than the loop has, it fails on that count; when the count may also pass as a
+// fraction of the query's map points that the loop reaches, it gets past it.
+void CheckLowTextureVerification(LoopRun& r) {
+  const auto loops = r.system->loopClosing()->loops();
+  ASSERT_GE(loops.size(), 1u);
+  std::shared_ptr<KeyFrame> query, matched;
+  std::vector<std::shared_ptr<KeyFrame>> keyframes;
+  for (const auto& kf : r.system->map().keyFrames()) {
+    if (kf->isBad()) continue;
+    keyframes.push_back(kf);
+    if (kf->id == loops.front().query_keyframe) query = kf;
+    if (kf->id == loops.front().matched_keyframe) matched = kf;
+  }
+  ASSERT_TRUE(query && matched);
+  auto place = std::make_unique<BowPlaceRecognizer>(TestVocabulary(), TestBowSettings());
+  for (const auto& kf : keyframes) place->add(kf);
+  const auto verify_with = [&](const LoopClosingSettings& settings) {
+    LoopClosing closing(settings, MatcherSettings{}, BundleAdjustmentSettings{}, r.system->map(),
+                        *place, r.system->localMapping(), std::make_unique<OrbLoopSource>(*place));
+    closing.verify(query, {{matched, 1.0}});
+    const auto records = closing.candidateRecords();
+    return records.empty() ? LoopCandidateRecord{} : records.front();
+  };
+  LoopClosingSettings settings;
+  settings.bow_candidate_covisibles = 0;
+  const LoopCandidateRecord plain = verify_with(settings);
+  ASSERT_GT(plain.projected_matches, 0) << plain.outcome;
+  std::printf("low texture: %d projected of the query's %d map points: %s\n",
+              plain.projected_matches, plain.query_points, plain.outcome.c_str());
+  settings.min_projected_matches = plain.projected_matches + 1;
+  EXPECT_EQ(verify_with(settings).outcome, "few_projected");
+  settings.low_texture.projected_fraction = (plain.projected_matches - 0.5) / plain.query_points;
+  settings.low_texture.min_scale = 0.5;
+  const LoopCandidateRecord scaled = verify_with(settings);
+  EXPECT_EQ(scaled.projected_matches, plain.projected_matches);
+  EXPECT_NE(scaled.outcome, "few_projected");
+  EXPECT_EQ(scaled.outcome, plain.outcome);
+}
+
 // ORB-SLAM3's temporal confirmation on the closed run's map (after the correction, so only the
 // function's arithmetic and thresholds are checked): the keyframe before the loop's query finds
 // the loop's points again through its pose relative to the query; placed at a
@@ -495,6 +536,7 @@ TEST(LoopClosing, VerificationRejectsACandidateFromAnotherPlace) {
   // per test process).
   CheckBowRegionVerification(r);
   CheckTemporalConfirmation(r);
+  CheckLowTextureVerification(r);
 }
 
 }  // namespace
