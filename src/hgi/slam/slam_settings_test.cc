@@ -126,7 +126,17 @@ TEST(SlamSettings, LowTextureCountsAreSettings) {
   EXPECT_EQ(lt.Threshold(50, lt.optimised_fraction, 201), 31);
   EXPECT_EQ(lt.Threshold(50, 0.0, 10), 50);  // a fraction of 0 keeps the count absolute
   const LowTextureSettings defaults = SlamSettings{}.loop_closing.low_texture;
-  EXPECT_EQ(defaults.Threshold(80, defaults.projected_fraction, 10), 80);
+  EXPECT_DOUBLE_EQ(defaults.projected_fraction, 0.4);
+  EXPECT_DOUBLE_EQ(defaults.optimised_fraction, 0.15);
+  EXPECT_DOUBLE_EQ(defaults.reprojected_fraction, 0.35);
+  EXPECT_DOUBLE_EQ(defaults.min_scale, 0.4);
+  // At the defaults a keyframe of 126 points (k07s2043's revisit) needs 20 optimised inliers
+  // (0.15 of 126 is 19, raised to 0.4 of 50) and 45 reprojected matches; one of 500 points
+  // ORB-SLAM3's 50 and 100.
+  EXPECT_EQ(defaults.Threshold(50, defaults.optimised_fraction, 126), 20);
+  EXPECT_EQ(defaults.Threshold(100, defaults.reprojected_fraction, 126), 45);
+  EXPECT_EQ(defaults.Threshold(50, defaults.optimised_fraction, 500), 50);
+  EXPECT_EQ(defaults.Threshold(100, defaults.reprojected_fraction, 500), 100);
   for (const char* bad :
        {"LoopClosing.lowTexture.projectedFraction: -0.1",
         "LoopClosing.lowTexture.optimisedFraction: 1.5", "LoopClosing.lowTexture.minScale: 0"})

@@ -76,12 +76,25 @@ struct LoopConfirmationSettings {
 /// A keyframe of a low-texture place holds few map points, and a true revisit there finds fewer
 /// matches than any look-alike street needs. Each count may then also pass as a fraction of the
 /// keyframe's map points (KeyFrame::trackedMapPoints(1) at that moment), never below
-/// min_scale of the absolute count. A fraction of 0 leaves that count absolute.
+/// min_scale of the absolute count. A fraction of 0 leaves that count absolute. Chosen on the
+/// training renders' verifications and confirmations (docs/SLAM.md, "Low texture: counts as a
+/// fraction of the keyframe's points"); each fraction lies between the look-alikes' largest and
+/// the true low-texture revisits' smallest.
 struct LowTextureSettings {
-  double projected_fraction = 0;    ///< of the query's points: min_projected_matches (and fused)
-  double optimised_fraction = 0;    ///< of the next keyframe's points: confirmation's optimised
-  double reprojected_fraction = 0;  ///< of the next keyframe's points: confirmation's reprojected
-  double min_scale = 0.6;           ///< the lowest a count may fall, as a fraction of the absolute
+  /// Of the query's points: min_projected_matches, and the fused count at the correction.
+  /// Look-alikes (> 20 m) at most 0.25 of the query's points; true revisits under 80 matches
+  /// 0.13-1.12, those of the low-texture 07 worlds 0.42 and more.
+  double projected_fraction = 0.4;
+  /// Of the next keyframe's points: the confirmation's optimised inliers. Look-alikes under 50
+  /// at most 0.088 (on 429-550 points), true revisits under 50 in the 07 worlds 0.14-0.27
+  /// (126-239 points); a look-alike could pass on fewer than 50 / 0.15 = 333 points only.
+  double optimised_fraction = 0.15;
+  /// Of the next keyframe's points: the confirmation's reprojected matches. Look-alikes at most
+  /// 0.29 (all above 100), true confirmations 0.41-0.75.
+  double reprojected_fraction = 0.35;
+  /// The lowest a count may fall, as a fraction of the absolute: 0.4 of 50 optimised inliers is
+  /// verification's own minimum of Sim(3) inliers (ORB-SLAM2's nInliers >= 20).
+  double min_scale = 0.4;
 
   /// The count `absolute` asks for, at `fraction` of a keyframe's `points`.
   int Threshold(int absolute, double fraction, int points) const;

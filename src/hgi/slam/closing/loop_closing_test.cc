@@ -389,6 +389,7 @@ void CheckLowTextureVerification(LoopRun& r) {
   };
   LoopClosingSettings settings;
   settings.bow_candidate_covisibles = 0;
+  settings.low_texture.projected_fraction = 0;  // the absolute count first
   const LoopCandidateRecord plain = verify_with(settings);
   ASSERT_GT(plain.projected_matches, 0) << plain.outcome;
   std::printf("low texture: %d projected of the query's %d map points: %s\n",
@@ -430,6 +431,8 @@ void CheckTemporalConfirmation(LoopRun& r) {
     return points;
   };
   const LoopConfirmationSettings settings;
+  LowTextureSettings absolute;  // the counts as ORB-SLAM3 has them
+  absolute.optimised_fraction = absolute.reprojected_fraction = 0;
   const auto query = at(loops.front().query_keyframe);
   const auto matched = at(loops.front().matched_keyframe);
   ASSERT_TRUE(query && matched);
@@ -440,7 +443,7 @@ void CheckTemporalConfirmation(LoopRun& r) {
   ASSERT_TRUE(next);
   const LoopConfirmation same =
       ConfirmLoop(*next, *query, geometry::Sim3(query->pose()), *matched, loop_points(matched),
-                  settings, LowTextureSettings{}, Sim3OptimizationSettings{}, MatcherSettings{});
+                  settings, absolute, Sim3OptimizationSettings{}, MatcherSettings{});
   std::printf(
       "the loop from the keyframe before its query: %d projected, %d optimised, %d "
       "reprojected\n",
@@ -449,7 +452,7 @@ void CheckTemporalConfirmation(LoopRun& r) {
   EXPECT_GE(same.reprojected, settings.min_reprojected);
   EXPECT_EQ(CountMatches(same.matches), same.reprojected);
   EXPECT_EQ(same.keyframe_points, next->trackedMapPoints(1));
-  EXPECT_EQ(same.min_optimised, settings.min_optimised);  // low texture off: the absolute counts
+  EXPECT_EQ(same.min_optimised, settings.min_optimised);
 
   // Low texture: asked for one optimised inlier more than it has, the keyframe misses; when the
   // count may also pass as a fraction of its map points that it reaches, it confirms.
@@ -459,11 +462,11 @@ void CheckTemporalConfirmation(LoopRun& r) {
     return ConfirmLoop(*next, *query, geometry::Sim3(query->pose()), *matched, loop_points(matched),
                        strict, low_texture, Sim3OptimizationSettings{}, MatcherSettings{});
   };
-  const LoopConfirmation missed = confirm_with(LowTextureSettings{});
+  const LoopConfirmation missed = confirm_with(absolute);
   EXPECT_FALSE(missed.confirmed);
   EXPECT_EQ(missed.optimised, same.optimised);
   EXPECT_EQ(missed.reprojected, -1);
-  LowTextureSettings low_texture;
+  LowTextureSettings low_texture = absolute;
   low_texture.optimised_fraction = (same.optimised - 0.5) / same.keyframe_points;
   low_texture.min_scale = 0.5;
   const LoopConfirmation scaled = confirm_with(low_texture);
