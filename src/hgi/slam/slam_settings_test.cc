@@ -109,27 +109,28 @@ TEST(SlamSettings, TemporalLoopConfirmationIsASetting) {
 }
 
 TEST(SlamSettings, LowTextureCountsAreSettings) {
+  const auto expect_fractions = [](const LowTextureSettings& lt, double projected, double optimised,
+                                   double reprojected, double min_scale) {
+    EXPECT_DOUBLE_EQ(lt.projected_fraction, projected);
+    EXPECT_DOUBLE_EQ(lt.optimised_fraction, optimised);
+    EXPECT_DOUBLE_EQ(lt.reprojected_fraction, reprojected);
+    EXPECT_DOUBLE_EQ(lt.min_scale, min_scale);
+  };
   const auto s = SlamSettings::FromSettings(io::Settings::FromString(
       "%YAML:1.0\nLoopClosing.lowTexture.projectedFraction: 0.4\n"
-      "LoopClosing.lowTexture.optimisedFraction: 0.15\n"
+      "LoopClosing.lowTexture.optimisedFraction: 0.2\n"
       "LoopClosing.lowTexture.reprojectedFraction: 0.3\nLoopClosing.lowTexture.minScale: 0.5\n"));
   const LowTextureSettings& lt = s.loop_closing.low_texture;
-  EXPECT_DOUBLE_EQ(lt.projected_fraction, 0.4);
-  EXPECT_DOUBLE_EQ(lt.optimised_fraction, 0.15);
-  EXPECT_DOUBLE_EQ(lt.reprojected_fraction, 0.3);
-  EXPECT_DOUBLE_EQ(lt.min_scale, 0.5);
+  expect_fractions(lt, 0.4, 0.2, 0.3, 0.5);
   // By hand: 0.4 of 150 points is 60 of verification's 80; 0.4 of 300 is 120, capped at 80;
-  // 0.4 of 50 is 20, raised to half of 80; 0.15 of 201 is 30.15, so 31 of 50.
+  // 0.4 of 50 is 20, raised to half of 80; 0.2 of 201 is 40.2, so 41 of 50.
   EXPECT_EQ(lt.Threshold(80, lt.projected_fraction, 150), 60);
   EXPECT_EQ(lt.Threshold(80, lt.projected_fraction, 300), 80);
   EXPECT_EQ(lt.Threshold(80, lt.projected_fraction, 50), 40);
-  EXPECT_EQ(lt.Threshold(50, lt.optimised_fraction, 201), 31);
+  EXPECT_EQ(lt.Threshold(50, lt.optimised_fraction, 201), 41);
   EXPECT_EQ(lt.Threshold(50, 0.0, 10), 50);  // a fraction of 0 keeps the count absolute
   const LowTextureSettings defaults = SlamSettings{}.loop_closing.low_texture;
-  EXPECT_DOUBLE_EQ(defaults.projected_fraction, 0.4);
-  EXPECT_DOUBLE_EQ(defaults.optimised_fraction, 0.15);
-  EXPECT_DOUBLE_EQ(defaults.reprojected_fraction, 0.35);
-  EXPECT_DOUBLE_EQ(defaults.min_scale, 0.4);
+  expect_fractions(defaults, 0.4, 0.15, 0.35, 0.4);
   // At the defaults a keyframe of 126 points (k07s2043's revisit) needs 20 optimised inliers
   // (0.15 of 126 is 19, raised to 0.4 of 50) and 45 reprojected matches; one of 500 points
   // ORB-SLAM3's 50 and 100.

@@ -311,25 +311,41 @@ TEST(LoopClosing, ClosesTheLoopInItsOwnThread) {
   EXPECT_LT(r.ate, 0.005 * r.length);
 }
 
+// The closed run's first loop: its two keyframes, the map's good keyframes and a place
+// recogniser holding them (query and matched are null when the run closed no loop).
+struct FirstLoop {
+  std::shared_ptr<KeyFrame> query, matched;
+  std::vector<std::shared_ptr<KeyFrame>> keyframes;
+  std::unique_ptr<BowPlaceRecognizer> place;
+};
+
+FirstLoop FirstLoopOf(LoopRun& r) {
+  FirstLoop out;
+  const auto loops = r.system->loopClosing()->loops();
+  for (const auto& kf : r.system->map().keyFrames()) {
+    if (kf->isBad()) continue;
+    out.keyframes.push_back(kf);
+    if (loops.empty()) continue;
+    if (kf->id == loops.front().query_keyframe) out.query = kf;
+    if (kf->id == loops.front().matched_keyframe) out.matched = kf;
+  }
+  out.place = std::make_unique<BowPlaceRecognizer>(TestVocabulary(), TestBowSettings());
+  for (const auto& kf : out.keyframes) out.place->add(kf);
+  return out;
+}
+
 // ORB-SLAM3's bag-of-words region (the candidate's covisible keyframes in the BoW matching,
 // 15 RANSAC inliers, the guided projection) over the closed run's map: the loop's own pair is
 // now one covisible neighbourhood, which the region check drops (ORB-SLAM3's bAbortByNearKF),
 // and the most similar keyframe from another place is still rejected. (ASSERTs return from
 // here only; the caller's checks are done by then.)
 void CheckBowRegionVerification(LoopRun& r) {
-  const auto loops = r.system->loopClosing()->loops();
-  ASSERT_GE(loops.size(), 1u);
-  std::shared_ptr<KeyFrame> query, matched;
-  std::vector<std::shared_ptr<KeyFrame>> keyframes;
-  for (const auto& kf : r.system->map().keyFrames()) {
-    if (kf->isBad()) continue;
-    keyframes.push_back(kf);
-    if (kf->id == loops.front().query_keyframe) query = kf;
-    if (kf->id == loops.front().matched_keyframe) matched = kf;
-  }
-  ASSERT_TRUE(query && matched);
-  auto place = std::make_unique<BowPlaceRecognizer>(TestVocabulary(), TestBowSettings());
-  for (const auto& kf : keyframes) place->add(kf);
+  FirstLoop loop = FirstLoopOf(r);
+  ASSERT_TRUE(loop.query && loop.matched);
+  const auto& query = loop.query;
+  const auto& matched = loop.matched;
+  const auto& keyframes = loop.keyframes;
+  BowPlaceRecognizer* place = loop.place.get();
   LoopClosingSettings settings;
   settings.bow_candidate_covisibles = 10;  // ORB-SLAM3's nNumCovisibles
   LoopClosing closing(settings, MatcherSettings{}, BundleAdjustmentSettings{}, r.system->map(),
@@ -367,19 +383,11 @@ void CheckBowRegionVerification(LoopRun& r) {
 // match more than the loop has, it fails on that count; when the count may also pass as a
 // fraction of the query's map points that the loop reaches, it gets past it.
 void CheckLowTextureVerification(LoopRun& r) {
-  const auto loops = r.system->loopClosing()->loops();
-  ASSERT_GE(loops.size(), 1u);
-  std::shared_ptr<KeyFrame> query, matched;
-  std::vector<std::shared_ptr<KeyFrame>> keyframes;
-  for (const auto& kf : r.system->map().keyFrames()) {
-    if (kf->isBad()) continue;
-    keyframes.push_back(kf);
-    if (kf->id == loops.front().query_keyframe) query = kf;
-    if (kf->id == loops.front().matched_keyframe) matched = kf;
-  }
-  ASSERT_TRUE(query && matched);
-  auto place = std::make_unique<BowPlaceRecognizer>(TestVocabulary(), TestBowSettings());
-  for (const auto& kf : keyframes) place->add(kf);
+  FirstLoop loop = FirstLoopOf(r);
+  ASSERT_TRUE(loop.query && loop.matched);
+  const auto& query = loop.query;
+  const auto& matched = loop.matched;
+  BowPlaceRecognizer* place = loop.place.get();
   const auto verify_with = [&](const LoopClosingSettings& settings) {
     LoopClosing closing(settings, MatcherSettings{}, BundleAdjustmentSettings{}, r.system->map(),
                         *place, r.system->localMapping(), std::make_unique<OrbLoopSource>(*place));
