@@ -10,6 +10,10 @@ Reads loop_candidates.csv and loop_confirmations.csv of `hgi_slam run` output fo
     under --fractions A (the same run is then not the same run under B; none listed: it is).
 
   python3 scripts/low_texture_replay.py RUN [RUN ...] [--a 0.4,0.15,0.3,0.4] [--b 0.4,0.15,0.35,0.4]
+  python3 scripts/low_texture_replay.py --histogram RUN [RUN ...]   # the projected fractions
+
+--histogram counts each verification candidate once over all the runs given (the same pair
+with the same counts in several runs of one render is one candidate).
 
 Fractions are projected,optimised,reprojected,min_scale; 0 leaves a count absolute.
 """
@@ -71,6 +75,34 @@ def checks(row, kind, fr):
     return out
 
 
+def histogram(args):
+    seen = set()
+    counts = {"true": [], "look-alike": []}
+    for run in args.runs:
+        for row in read(os.path.join(run, "loop_candidates.csv")):
+            d = distance(row)
+            n, points = int(row["projected_matches"]), int(row["query_points"])
+            key = (row["query_frame"], row["matched_frame"], n, points)
+            if d is None or n <= 0 or points <= 0 or key in seen:
+                continue
+            seen.add(key)
+            if d <= args.true_m:
+                counts["true"].append(n / points)
+            elif d > args.false_m:
+                counts["look-alike"].append(n / points)
+    edges = [0, 0.1, 0.15, 0.2, 0.25, 0.3, 0.4, 0.5, 0.8, math.inf]
+    print("| projected / query points | " +
+          " | ".join(f"{a:g}-{b:g}" if b != math.inf else f"{a:g}+" for a, b in zip(edges, edges[1:])) + " |")
+    print("| --- " * len(edges) + "|")
+    for cls in ("true", "look-alike"):
+        v = counts[cls]
+        print(f"| {cls} ({len(v)}) | " +
+              " | ".join(str(sum(a <= x < b for x in v)) for a, b in zip(edges, edges[1:])) + " |")
+    if counts["look-alike"]:
+        print(f"largest look-alike: {max(counts['look-alike']):.3f}")
+    return 0
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
     ap.add_argument("runs", nargs="+")
@@ -78,7 +110,11 @@ def main():
     ap.add_argument("--b", type=parse_fractions, default=[0.4, 0.15, 0.35, 0.4])
     ap.add_argument("--true-m", type=float, default=10.0)
     ap.add_argument("--false-m", type=float, default=20.0)
+    ap.add_argument("--histogram", action="store_true",
+                    help="only the table of projected matches over the query's points")
     args = ap.parse_args()
+    if args.histogram:
+        return histogram(args)
 
     fractions = {}  # (check, class) -> list of (fraction, count, points, run, pair)
     differ = []
