@@ -47,6 +47,9 @@ class ScopedEnv {
 /// Runs the hgi_slam executable with arguments; returns the exit code and fills stdout+stderr.
 int RunHgiSlam(const std::string& args, std::string* output = nullptr);
 
+/// The whole text of a file ("" when it cannot be read).
+std::string ReadText(const std::string& path);
+
 }  // namespace hgi::testing
 
 #define HGI_REQUIRE_DATA(var, rel)                                                          \

@@ -11,10 +11,7 @@
 namespace hgi::apps {
 namespace {
 
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
+using testing::ReadText;
 
 class LowTextureReplay : public ::testing::Test {
  protected:
@@ -33,11 +30,12 @@ class LowTextureReplay : public ::testing::Test {
            "806,1061,14,69,30,60,150,65,missed,2.0\n";
   }
 
-  std::string Replay(const std::string& options) {
+  /// The script's output on `runs` (default: the run folder) with `options`.
+  std::string Replay(const std::string& options, const std::string& runs = "") {
     const std::string out = dir_.file("out.txt");
     const std::string command = "python3 " + std::string(HGI_SOURCE_DIR) +
-                                "/scripts/low_texture_replay.py " + dir_.file("run") + " " +
-                                options + " > " + out + " 2>&1";
+                                "/scripts/low_texture_replay.py " + options + " " +
+                                (runs.empty() ? dir_.file("run") : runs) + " > " + out + " 2>&1";
     EXPECT_EQ(std::system(command.c_str()), 0) << command << "\n" << ReadText(out);
     return ReadText(out);
   }
@@ -77,12 +75,7 @@ TEST_F(LowTextureReplay, HistogramCountsEachCandidateOnce) {
   std::filesystem::create_directories(dir_.file("again"));
   std::filesystem::copy_file(dir_.file("run/loop_candidates.csv"),
                              dir_.file("again/loop_candidates.csv"));
-  const std::string out = dir_.file("hist.txt");
-  const std::string command = "python3 " + std::string(HGI_SOURCE_DIR) +
-                              "/scripts/low_texture_replay.py --histogram " + dir_.file("run") +
-                              " " + dir_.file("again") + " > " + out;
-  ASSERT_EQ(std::system(command.c_str()), 0) << command;
-  const std::string text = ReadText(out);
+  const std::string text = Replay("--histogram", dir_.file("run") + " " + dir_.file("again"));
   // 70 / 150 = 0.467 is a true pair in 0.4-0.5; 85 / 500 = 0.17 a look-alike in 0.15-0.2.
   EXPECT_NE(text.find("| true (1) | 0 | 0 | 0 | 0 | 0 | 0 | 1 | 0 | 0 |"), std::string::npos)
       << text;

@@ -15,10 +15,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
+using testing::ReadText;
 
 TEST(RunReport, WritesTheTopViewAndOneHtmlPageWithMetricsSettingsAndCommand) {
   testing::TempDir dir;
